@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(lipcart VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LIPCART_BUILD_TESTS "Build the unit and integration tests" ON)
+option(LIPCART_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+# Warnings are applied per target through this interface library.
+add_library(lipcart_warnings INTERFACE)
+target_compile_options(lipcart_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                                  -Wnon-virtual-dtor -Wno-unused-parameter)
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+
+add_subdirectory(core)
+add_subdirectory(tools/refspeaker)
+add_subdirectory(tools/lipcart)
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(client)
+add_subdirectory(models)
+add_subdirectory(deploy)
+
+if(LIPCART_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
