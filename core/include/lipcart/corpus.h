@@ -1,0 +1,67 @@
+// A training corpus: a directory of utterances, each `<id>.trc` plus `<id>.lab` (HTK) or
+// `<id>.TextGrid`, loaded, validated and resampled to the model frame rate.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "lipcart/labels.h"
+#include "lipcart/marker_track.h"
+#include "lipcart/phone_set.h"
+#include "lipcart/status.h"
+#include "lipcart/synthesizer.h"
+#include "lipcart/timing.h"
+
+namespace lipcart {
+
+struct CorpusOptions {
+  FrameRate frame_rate;                      // tracks are resampled to this (59.94 Hz)
+  std::string upper_lip = "UpperLipCenter";  // marker names of the lip centres
+  std::string lower_lip = "LowerLipCenter";
+  int vertical_axis = 1;  // 0 = x, 1 = y, 2 = z
+  // Labels may end this far, or one sample period if longer, beyond the last track sample
+  // before it is an error (s).
+  double label_tolerance_s = 0.010;
+};
+
+struct Utterance {
+  std::string id;
+  MarkerTrack track;               // at the corpus frame rate, markers in corpus order
+  std::vector<TimedPhone> phones;  // contiguous
+};
+
+struct Corpus {
+  FrameRate frame_rate;
+  std::vector<std::string> marker_names;
+  int upper_lip = -1;  // marker indices
+  int lower_lip = -1;
+  int vertical_axis = 1;
+  std::vector<Utterance> utterances;  // sorted by id
+
+  int64_t num_frames() const;
+  int64_t num_phones() const;
+  // FNV-1a over marker names, frames and phones: identifies the data a model came from.
+  uint64_t Hash() const;
+};
+
+// Loads one utterance. Errors name the file and line: unknown phones, labels that are
+// unsorted, overlapping, non-contiguous or beyond the track, and any TRC problem.
+Result<Utterance> LoadUtterance(const std::filesystem::path& trc_path,
+                                const std::filesystem::path& label_path, const PhoneSet& phones,
+                                const CorpusOptions& options);
+
+// Loads every utterance of `dir`. Fails on an empty directory, a track without labels or
+// labels without a track, markers that differ between utterances (missing ones are named),
+// and lip markers that do not exist.
+Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phones,
+                          const CorpusOptions& options);
+
+// Builds a corpus from utterances already in memory (same checks on markers).
+Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions& options);
+
+// Converts label segments to phones of `phones`; errors name `source` and the line.
+Result<std::vector<TimedPhone>> LabelsToPhones(const std::vector<LabelSegment>& labels,
+                                               const PhoneSet& phones, std::string_view source);
+
+}  // namespace lipcart
