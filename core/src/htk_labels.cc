@@ -11,26 +11,15 @@
 #include <vector>
 
 #include "lipcart/labels.h"
+#include "text_util.h"
 
 namespace lipcart {
 namespace {
 
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::vector<std::string_view> SplitBlanks(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    const size_t start = i;
-    while (i < line.size() && !IsBlank(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
+using text::SplitBlanks;
 
 Status Error(std::string_view source, int line, const std::string& what) {
-  return InvalidArgumentError(std::string(source) + ":" + std::to_string(line) + ": " + what);
+  return text::LineError(source, line, what);
 }
 
 // Parses a time field: a plain non-negative decimal integer.

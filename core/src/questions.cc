@@ -4,8 +4,12 @@
 #include <map>
 #include <set>
 
+#include "text_util.h"
+
 namespace lipcart {
 namespace {
+
+using text::Trim;
 
 struct PhoneClass {
   std::string name;
@@ -93,14 +97,6 @@ std::vector<PhoneClass> FeatureClasses(const PhoneSet& phones) {
     classes.push_back(std::move(c));
   }
   return classes;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
-    s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
-    s.remove_suffix(1);
-  return s;
 }
 
 }  // namespace

@@ -12,12 +12,13 @@
 #include <vector>
 
 #include "lipcart/labels.h"
+#include "text_util.h"
 
 namespace lipcart {
 namespace {
 
 Status Error(std::string_view source, int line, const std::string& what) {
-  return InvalidArgumentError(std::string(source) + ":" + std::to_string(line) + ": " + what);
+  return text::LineError(source, line, what);
 }
 
 std::string Seconds(double s) {

@@ -15,19 +15,20 @@
 #include <vector>
 
 #include "lipcart/labels.h"
+#include "text_util.h"
 
 namespace lipcart {
 namespace {
 
-constexpr char kAxisNames[3] = {'x', 'y', 'z'};
+using text::IsBlank;
+using text::SplitBlanks;
+using text::Trim;
 
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && IsBlank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && IsBlank(s.back())) s.remove_suffix(1);
-  return s;
+Status Error(std::string_view source, int line, const std::string& what) {
+  return text::LineError(source, line, what);
 }
+
+constexpr char kAxisNames[3] = {'x', 'y', 'z'};
 
 // Lines split on '\n' with a trailing '\r' removed, numbered from 1.
 class LineReader {
@@ -51,19 +52,6 @@ class LineReader {
   int line_number_ = 0;
 };
 
-// Fields separated by runs of spaces and tabs.
-std::vector<std::string_view> SplitBlanks(std::string_view line) {
-  std::vector<std::string_view> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    const size_t start = i;
-    while (i < line.size() && !IsBlank(line[i])) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
-
 // Fields separated by single tabs; empty fields are kept (the marker-name line needs them).
 std::vector<std::string_view> SplitTabs(std::string_view line) {
   std::vector<std::string_view> out;
@@ -86,10 +74,6 @@ bool ParseNumber(std::string_view s, T* out) {
   if (s.empty()) return false;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), *out);
   return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-Status Error(std::string_view source, int line, const std::string& what) {
-  return InvalidArgumentError(std::string(source) + ":" + std::to_string(line) + ": " + what);
 }
 
 std::string Quoted(std::string_view s) {
