@@ -24,6 +24,10 @@ int Fail(const Status& status);
 // (models/default/model.lcm next to the installed or built tool, or in the source tree).
 std::string DefaultModelPath();
 
+// Reads `path`, or the default model when `path` is empty; a missing default model gets an
+// error that says how to make one. *used_path is set to the file that was read.
+Result<Model> LoadModelOrDefault(const std::string& path, std::string* used_path = nullptr);
+
 // Reads a phone file by extension: .TextGrid, else HTK .lab.
 Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path);
 

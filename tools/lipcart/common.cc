@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "lipcart/labels.h"
+#include "lipcart/model_io.h"
 
 namespace lipcart::cli {
 
@@ -36,6 +37,18 @@ std::string DefaultModelPath() {
     if (fs::is_regular_file(c, ec)) return c.string();
   }
   return (fs::path(LIPCART_SOURCE_DIR) / "models/default/model.lcm").string();
+}
+
+Result<Model> LoadModelOrDefault(const std::string& path, std::string* used_path) {
+  const std::string file = path.empty() ? DefaultModelPath() : path;
+  if (used_path) *used_path = file;
+  std::error_code ec;
+  if (path.empty() && !std::filesystem::is_regular_file(file, ec)) {
+    return NotFoundError("no --model given and the default model " + file +
+                         " does not exist (make it with tools/make-default-model.sh, set "
+                         "LIPCART_MODEL, or pass --model)");
+  }
+  return ReadModelFile(file);
 }
 
 Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path) {

@@ -15,8 +15,8 @@ struct InspectArgs {
 };
 
 int RunInspect(const InspectArgs& a) {
-  const std::string path = a.model.empty() ? DefaultModelPath() : a.model;
-  auto model = ReadModelFile(path);
+  std::string path;
+  auto model = LoadModelOrDefault(a.model, &path);
   if (!model.ok()) return Fail(model.status());
   const Model& m = *model;
   std::printf("model %s (version %s) from %s\n", m.name.c_str(), m.version.c_str(), path.c_str());

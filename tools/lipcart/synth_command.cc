@@ -19,8 +19,7 @@ struct SynthArgs {
 };
 
 int RunSynth(SynthArgs& a) {
-  if (a.model.empty()) a.model = DefaultModelPath();
-  auto model = ReadModelFile(a.model);
+  auto model = LoadModelOrDefault(a.model);
   if (!model.ok()) return Fail(model.status());
   const std::string ext = std::filesystem::path(a.out).extension().string();
   if (ext != ".trc" && ext != ".csv") {
