@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: offline synthesis of a sample sentence on the bundled default model.
-# Until models/default/ holds a model, a small model is trained first from a freshly
-# generated reference-speaker corpus (about 20 s).
+# If models/default/model.lcm is missing (a trimmed checkout), a small model is trained
+# first from a freshly generated reference-speaker corpus.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/build.sh
