@@ -1,6 +1,7 @@
 #include "lipcart/corpus.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 
@@ -52,6 +53,17 @@ Status ReorderMarkers(const std::vector<std::string>& names, const std::string& 
 }
 
 }  // namespace
+
+bool IsTestUtterance(const std::string& id) {
+  size_t end = id.size();
+  while (end > 0 && !std::isdigit(static_cast<unsigned char>(id[end - 1]))) --end;
+  size_t begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(id[begin - 1]))) --begin;
+  if (begin == end) return false;
+  // Divisibility by 5 only depends on the last digit, so any length of digits works.
+  const char last = id[end - 1];
+  return last == '0' || last == '5';
+}
 
 int64_t Corpus::num_frames() const {
   int64_t n = 0;
@@ -171,8 +183,9 @@ Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions
   return corpus;
 }
 
-Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phones,
-                          const CorpusOptions& options) {
+Result<std::vector<Utterance>> LoadUtterances(const std::filesystem::path& dir,
+                                              const PhoneSet& phones, const CorpusOptions& options,
+                                              bool test_only) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     return NotFoundError("corpus directory '" + dir.string() + "' does not exist");
@@ -210,9 +223,20 @@ Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phon
       return InvalidArgumentError(pair.first.string() + ": track without labels (" + id +
                                   ".lab or " + id + ".TextGrid is missing)");
     }
+    if (test_only && !IsTestUtterance(id)) continue;
     LIPCART_ASSIGN_OR_RETURN(auto u, LoadUtterance(pair.first, pair.second, phones, options));
     utterances.push_back(std::move(u));
   }
+  if (utterances.empty()) {
+    return InvalidArgumentError("no test utterances (ids whose number is divisible by 5) in '" +
+                                dir.string() + "'; use --split all");
+  }
+  return utterances;
+}
+
+Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phones,
+                          const CorpusOptions& options) {
+  LIPCART_ASSIGN_OR_RETURN(auto utterances, LoadUtterances(dir, phones, options));
   return MakeCorpus(std::move(utterances), options);
 }
 

@@ -1,36 +1,22 @@
 // The offline `lipcart` tool end to end, as a user runs it: generate, train, synthesize,
 // inspect; and bad input gets exit status 2 with a message naming what was wrong.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "lipcart/labels.h"
 #include "lipcart/trc.h"
+#include "test_cli.h"
 
 namespace lipcart {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-CliRun Lipcart(const std::string& args) {
-  const std::string cmd = std::string(LIPCART_LIPCART_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int raw = pclose(pipe);
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, out};
-}
+using testing::CliResult;
+using testing::Lipcart;
 
 class LipcartCli : public ::testing::Test {
  protected:
@@ -39,11 +25,11 @@ class LipcartCli : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("lipcart_cli_test_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    const CliRun gen =
+    const CliResult gen =
         Lipcart("corpus synth --out " + (dir_ / "corpus").string() + " --utterances 40");
     ASSERT_EQ(gen.status, 0) << gen.output;
-    const CliRun train = Lipcart("train --corpus " + (dir_ / "corpus").string() + " --out " +
-                                 Model() + " --name cli-test");
+    const CliResult train = Lipcart("train --corpus " + (dir_ / "corpus").string() + " --out " +
+                                    Model() + " --name cli-test");
     ASSERT_EQ(train.status, 0) << train.output;
     train_report_ = train.output;
   }
@@ -85,7 +71,7 @@ TEST_F(LipcartCli, SynthWritesTrcAndCsvWithTheModelsMarkers) {
 }
 
 TEST_F(LipcartCli, InspectPrintsTreesAndWritesGraphviz) {
-  const CliRun r = Lipcart("inspect " + Model() + " --tree aa --dot " + Path("dot"));
+  const CliResult r = Lipcart("inspect " + Model() + " --tree aa --dot " + Path("dot"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("model cli-test"), std::string::npos);
   EXPECT_NE(r.output.find("tree aa:"), std::string::npos);
@@ -110,7 +96,7 @@ TEST_F(LipcartCli, BadInputExitsWith2AndSaysWhatWasWrong) {
       {"inspect " + Model() + " --tree nosuchphone", "--tree 'nosuchphone'"},
   };
   for (const auto& c : cases) {
-    const CliRun r = Lipcart(c.args);
+    const CliResult r = Lipcart(c.args);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_NE(r.output.find(c.expect), std::string::npos)
         << r.output << "\nshould contain " << c.expect;
@@ -123,7 +109,7 @@ TEST_F(LipcartCli, CorruptModelIsRejectedWithoutACrash) {
   std::string corrupt = *bytes;
   corrupt[corrupt.size() / 2] ^= 0x40;
   ASSERT_TRUE(WriteTextFile(Path("corrupt.lcm"), corrupt).ok());
-  const CliRun r = Lipcart("inspect " + Path("corrupt.lcm"));
+  const CliResult r = Lipcart("inspect " + Path("corrupt.lcm"));
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("DATA_LOSS"), std::string::npos) << r.output;
 }

@@ -45,15 +45,26 @@ struct Corpus {
   uint64_t Hash() const;
 };
 
+// The fixed train/test split: an utterance is in the test set when the number formed by
+// the last run of digits in its id is divisible by 5 (ids without digits are training).
+bool IsTestUtterance(const std::string& id);
+
 // Loads one utterance. Errors name the file and line: unknown phones, labels that are
 // unsorted, overlapping, non-contiguous or beyond the track, and any TRC problem.
 Result<Utterance> LoadUtterance(const std::filesystem::path& trc_path,
                                 const std::filesystem::path& label_path, const PhoneSet& phones,
                                 const CorpusOptions& options);
 
-// Loads every utterance of `dir`. Fails on an empty directory, a track without labels or
-// labels without a track, markers that differ between utterances (missing ones are named),
-// and lip markers that do not exist.
+// Loads every utterance of `dir` (sorted by id) without requiring a common marker set;
+// with `test_only`, only the test split (IsTestUtterance). Fails on an empty directory, a
+// track without labels or labels without a track, and a split with no utterances.
+Result<std::vector<Utterance>> LoadUtterances(const std::filesystem::path& dir,
+                                              const PhoneSet& phones, const CorpusOptions& options,
+                                              bool test_only = false);
+
+// Loads every utterance of `dir` as a corpus. Fails on an empty directory, a track without labels
+// or labels without a track, markers that differ between utterances (missing ones are named), and
+// lip markers that do not exist.
 Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phones,
                           const CorpusOptions& options);
 
