@@ -17,3 +17,10 @@ gtest_discover_tests(lipcart_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 if(LIPCART_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Service and client tests (they start servers in-process on loopback, port 0).
+foreach(suite server client)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
