@@ -11,6 +11,7 @@ endif()
 
 option(LIPCART_BUILD_TESTS "Build the unit and integration tests" ON)
 option(LIPCART_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(LIPCART_BUILD_SERVICE "Build the gRPC server and client" ON)
 
 # Warnings are applied per target through this interface library.
 add_library(lipcart_warnings INTERFACE)
@@ -22,9 +23,11 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 add_subdirectory(core)
 add_subdirectory(tools/refspeaker)
 add_subdirectory(tools/lipcart)
-add_subdirectory(proto)
-add_subdirectory(server)
-add_subdirectory(client)
+if(LIPCART_BUILD_SERVICE)
+  add_subdirectory(proto)
+  add_subdirectory(server)
+  add_subdirectory(client)
+endif()
 add_subdirectory(models)
 add_subdirectory(deploy)
 

@@ -20,7 +20,7 @@ endif()
 
 # Service and client tests (they start servers in-process on loopback, port 0).
 foreach(suite server client)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+  if(LIPCART_BUILD_SERVICE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
 endforeach()

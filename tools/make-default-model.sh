@@ -20,7 +20,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 "$lipcart" corpus synth --labels "$labels" --out "$tmp/corpus" --seed 1 | tee "$tmp/corpus.txt"
 "$lipcart" train --corpus "$tmp/corpus" --out "$tmp/model.lcm" --name lipcart-default \
-  --split train | tee "$tmp/train.txt"
+  --split train --rigid Forehead,NoseBridge,TempleL,TempleR | tee "$tmp/train.txt"
 "$lipcart" eval --model "$tmp/model.lcm" --corpus "$tmp/corpus" --split test | tee "$tmp/eval.txt"
 
 mkdir -p "$out"
@@ -31,7 +31,7 @@ mkdir -p "$out"
   echo "\$ lipcart corpus synth --labels $labels --out CORPUS --seed 1"
   sed "s|$tmp/corpus|CORPUS|" "$tmp/corpus.txt"
   echo
-  echo "\$ lipcart train --corpus CORPUS --out $out/model.lcm --name lipcart-default --split train"
+  echo "\$ lipcart train --corpus CORPUS --out $out/model.lcm --name lipcart-default --split train --rigid Forehead,NoseBridge,TempleL,TempleR"
   sed "s|$tmp/model.lcm|$out/model.lcm|" "$tmp/train.txt"
   echo
   echo "\$ lipcart eval --model $out/model.lcm --corpus CORPUS --split test"

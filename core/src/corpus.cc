@@ -166,7 +166,24 @@ Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions
     }
   }
   for (auto& u : utterances) {
-    LIPCART_RETURN_IF_ERROR(ReorderMarkers(corpus.marker_names, u.id + ".trc", &u.track));
+    const std::string trc = u.id + ".trc";
+    if (u.track.positions.cols() != 3 * static_cast<Eigen::Index>(u.track.marker_names.size())) {
+      return InvalidArgumentError(trc + ": " + std::to_string(u.track.positions.cols()) +
+                                  " columns for " + std::to_string(u.track.marker_names.size()) +
+                                  " markers");
+    }
+    if (std::abs(u.track.rate_hz - options.frame_rate.hz()) > 1e-9 * options.frame_rate.hz()) {
+      return InvalidArgumentError(trc + ": track is at " + std::to_string(u.track.rate_hz) +
+                                  " Hz, not the corpus rate (resample it first)");
+    }
+    for (size_t i = 0; i < u.phones.size(); ++i) {
+      const TimedPhone& p = u.phones[i];
+      if (p.end <= p.start || (i > 0 && p.start != u.phones[i - 1].end)) {
+        return InvalidArgumentError(u.id + ": phone " + std::to_string(i) +
+                                    " is empty or not contiguous with the previous one");
+      }
+    }
+    LIPCART_RETURN_IF_ERROR(ReorderMarkers(corpus.marker_names, trc, &u.track));
   }
   const auto find = [&](const std::string& name, const char* flag) -> Result<int> {
     const auto it = std::find(corpus.marker_names.begin(), corpus.marker_names.end(), name);
@@ -181,6 +198,27 @@ Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions
   LIPCART_ASSIGN_OR_RETURN(corpus.lower_lip, find(options.lower_lip, "--lower-lip"));
   corpus.utterances = std::move(utterances);
   return corpus;
+}
+
+Result<std::vector<HeadMotion>> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
+                                                Corpus* corpus, HeadFrame* frame) {
+  std::vector<const MarkerTrack*> tracks;
+  for (const auto& u : corpus->utterances) tracks.push_back(&u.track);
+  LIPCART_ASSIGN_OR_RETURN(*frame, FitHeadFrame(tracks, rigid_markers));
+  std::vector<HeadMotion> motion;
+  for (auto& u : corpus->utterances) {
+    LIPCART_ASSIGN_OR_RETURN(auto m, StabiliseTrack(*frame, &u.track));
+    motion.push_back(m);
+  }
+  return motion;
+}
+
+Status StabiliseCorpus(const HeadFrame& frame, Corpus* corpus) {
+  for (auto& u : corpus->utterances) {
+    auto m = StabiliseTrack(frame, &u.track);
+    if (!m.ok()) return m.status().WithContext(u.id + ".trc");
+  }
+  return Status::Ok();
 }
 
 Result<std::vector<Utterance>> LoadUtterances(const std::filesystem::path& dir,

@@ -10,6 +10,8 @@ namespace lipcart {
 std::vector<Extremum> FindExtrema(const double* track, int num_frames, double min_excursion_mm) {
   std::vector<Extremum> out;
   if (num_frames < 3) return out;
+  // A zero threshold would turn every sample-to-sample wiggle into an event.
+  min_excursion_mm = std::max(min_excursion_mm, 1e-6);
   // Hysteresis: follow the running maximum (or minimum); once the signal has moved back by
   // min_excursion_mm, the candidate is confirmed and we start following the opposite kind.
   int dir = 0;  // 0 = undecided, +1 = looking for a maximum, -1 = looking for a minimum

@@ -246,6 +246,7 @@ Status Model::Validate() const {
     LIPCART_RETURN_IF_ERROR(CheckTree(trees[i], i, phones.size(), questions.size(), dims()));
   }
   LIPCART_RETURN_IF_ERROR(CheckTreeMap(*this));
+  LIPCART_RETURN_IF_ERROR(ValidateHeadFrame(head_frame, marker_names));
   // Provenance only, but the file stores these enums as bytes, so they must be in range.
   LIPCART_RETURN_IF_ERROR(CheckEnum([] { return std::string("training options"); }, "event_rule",
                                     training.event_rule, kMaxEventRule));

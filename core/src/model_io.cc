@@ -210,6 +210,8 @@ Status ReadKlt(FieldReader& r, Model* m) {
   uint32_t d = 0, dims = 0;
   LIPCART_RETURN_IF_ERROR(r.Count("input dims D", kMaxInputDims, 0, &d));
   LIPCART_RETURN_IF_ERROR(r.Count("K", kMaxInputDims, 0, &dims));
+  // Check the file holds the data before allocating D x K doubles.
+  LIPCART_RETURN_IF_ERROR(r.Ensure("KLT mean and basis", (uint64_t{d} + uint64_t{d} * dims) * 8));
   k.mean.resize(d);
   LIPCART_RETURN_IF_ERROR(r.Doubles("mean", d, "D = " + Num(d), k.mean.data()));
   k.basis.resize(d, dims);  // column-major, as stored
@@ -348,19 +350,49 @@ Status ReadSummary(FieldReader& r, Model* m) {
   return r.F64("seconds", &s.seconds);
 }
 
+// HEAD: the head frame of a model trained with --rigid; written only then.
+void WriteHead(const Model& m, ByteWriter* w) {
+  const HeadFrame& h = m.head_frame;
+  w->U32(static_cast<uint32_t>(h.rigid_markers.size()));
+  for (const std::string& name : h.rigid_markers) w->String(name);
+  w->U32(static_cast<uint32_t>(h.reference.size()));
+  for (Eigen::Index i = 0; i < h.reference.size(); ++i) w->F64(h.reference.data()[i]);
+}
+Status ReadHead(FieldReader& r, Model* m) {
+  HeadFrame& h = m->head_frame;
+  uint32_t n = 0;
+  LIPCART_RETURN_IF_ERROR(r.Count("rigid marker count", kMaxMarkers, 4, &n));
+  h.rigid_markers.resize(n);
+  for (uint32_t i = 0; i < n; ++i) {
+    r.set_context("rigid marker " + Num(i));
+    LIPCART_RETURN_IF_ERROR(r.String("name", &h.rigid_markers[i]));
+  }
+  r.set_context("");
+  h.reference.resize(3, n);
+  return r.Doubles("reference", uint64_t{3} * n, "3 x " + Num(n), h.reference.data());
+}
+
 struct SectionSpec {
   uint32_t tag;
   void (*write)(const Model&, ByteWriter*);
   Status (*read)(FieldReader&, Model*);
+  bool (*present)(const Model&) = nullptr;  // optional sections: written only when true
 };
 
-// Every section of format version 1 is required. The reader needs no particular order.
+// Every section of format version 1 is required except HEAD, which models trained without
+// head stabilisation omit. The reader needs no particular order.
 constexpr SectionSpec kSections[] = {
-    {Tag("INFO"), WriteInfo, ReadInfo},           {Tag("RATE"), WriteRate, ReadRate},
-    {Tag("MARK"), WriteMarkers, ReadMarkers},     {Tag("PHON"), WritePhones, ReadPhones},
-    {Tag("QUES"), WriteQuestions, ReadQuestions}, {Tag("KLT "), WriteKlt, ReadKlt},
-    {Tag("TREE"), WriteTrees, ReadTrees},         {Tag("TMAP"), WriteTreeMap, ReadTreeMap},
-    {Tag("TOPT"), WriteTraining, ReadTraining},   {Tag("SUMM"), WriteSummary, ReadSummary},
+    {Tag("INFO"), WriteInfo, ReadInfo},
+    {Tag("RATE"), WriteRate, ReadRate},
+    {Tag("MARK"), WriteMarkers, ReadMarkers},
+    {Tag("PHON"), WritePhones, ReadPhones},
+    {Tag("QUES"), WriteQuestions, ReadQuestions},
+    {Tag("KLT "), WriteKlt, ReadKlt},
+    {Tag("TREE"), WriteTrees, ReadTrees},
+    {Tag("TMAP"), WriteTreeMap, ReadTreeMap},
+    {Tag("TOPT"), WriteTraining, ReadTraining},
+    {Tag("SUMM"), WriteSummary, ReadSummary},
+    {Tag("HEAD"), WriteHead, ReadHead, [](const Model& m) { return m.head_frame.enabled(); }},
 };
 constexpr size_t kNumSections = std::size(kSections);
 
@@ -430,6 +462,7 @@ std::string SerializeModel(const Model& model) {
   out.Bytes(std::string_view(kModelMagic, sizeof(kModelMagic)));
   out.U32(kModelFormatVersion);
   for (const SectionSpec& spec : kSections) {
+    if (spec.present && !spec.present(model)) continue;
     ByteWriter payload;
     spec.write(model, &payload);
     out.U32(spec.tag);
@@ -474,7 +507,10 @@ Result<Model> ParseModel(std::string_view bytes, std::string_view source) {
   Model model;
   for (size_t i = 0; i < kNumSections; ++i) {
     const std::string name = TagName(kSections[i].tag);
-    if (!found[i].payload) return InvalidArgumentError(src + ": missing required section " + name);
+    if (!found[i].payload) {
+      if (kSections[i].present) continue;  // optional
+      return InvalidArgumentError(src + ": missing required section " + name);
+    }
     if (found[i].duplicate_at != 0) {
       return InvalidArgumentError(src + ": section " + name + " appears twice (again at offset " +
                                   Num(found[i].duplicate_at) + ")");

@@ -218,6 +218,11 @@ Result<std::vector<float>> SynthesizeFrames(std::shared_ptr<const Synthesizer> s
   LIPCART_ASSIGN_OR_RETURN(auto stream, SynthesisStream::Create(std::move(synthesizer), options));
   for (const auto& p : phones) LIPCART_RETURN_IF_ERROR(stream->Push(p));
   LIPCART_RETURN_IF_ERROR(stream->Finish());
+  if (stream->total_frames() > options.max_whole_sequence_frames) {
+    return ResourceExhaustedError("the phones span " + std::to_string(stream->total_frames()) +
+                                  " frames, more than the whole-sequence limit of " +
+                                  std::to_string(options.max_whole_sequence_frames));
+  }
   const auto dims = static_cast<size_t>(stream->frame_dims());
   std::vector<float> frames(static_cast<size_t>(stream->total_frames()) * dims);
   for (size_t f = 0; stream->Next(frames.data() + f * dims); ++f) {
@@ -228,6 +233,7 @@ Result<std::vector<float>> SynthesizeFrames(std::shared_ptr<const Synthesizer> s
 Result<MarkerTrack> SynthesizeTrack(std::shared_ptr<const Synthesizer> synthesizer,
                                     const std::vector<TimedPhone>& phones,
                                     const SynthesisOptions& options) {
+  if (!synthesizer) return InvalidArgumentError("no synthesizer");
   const Model& model = synthesizer->model();
   const FrameRate rate = options.output_rate.value_or(model.frame_rate);
   LIPCART_ASSIGN_OR_RETURN(auto frames, SynthesizeFrames(synthesizer, phones, options));

@@ -32,8 +32,11 @@ std::vector<std::pair<std::string, std::function<bool(const PhoneFeatures&)>>> B
     chain.emplace_back("~Vowel",
                        [](const PhoneFeatures& g) { return g.kind == PhoneKind::kVowel; });
   }
-  chain.emplace_back("~Speech",
-                     [](const PhoneFeatures& g) { return g.kind != PhoneKind::kSilence; });
+  if (f.kind != PhoneKind::kSilence) {
+    // Silence is not speech: a sparse silence falls straight back to everything.
+    chain.emplace_back("~Speech",
+                       [](const PhoneFeatures& g) { return g.kind != PhoneKind::kSilence; });
+  }
   chain.emplace_back("~All", [](const PhoneFeatures&) { return true; });
   return chain;
 }
@@ -89,8 +92,10 @@ std::vector<PhoneTarget> ExtractTargets(const Corpus& corpus, const Klt& klt,
       t.right = i + 1 < utt.phones.size() ? utt.phones[i + 1].phone : silence;
       t.utterance = static_cast<int32_t>(u);
       t.value.resize(klt.dims() + 1);
-      const auto event = first <= last && last < frames
-                             ? ChooseEvent(up_ext, lo_ext, first, last, options.event_rule)
+      // Labels may end a sample past the track; search the frames that exist.
+      const int32_t last_frame = std::min(last, frames - 1);
+      const auto event = first <= last_frame
+                             ? ChooseEvent(up_ext, lo_ext, first, last_frame, options.event_rule)
                              : std::nullopt;
       if (event) {
         t.from_event = true;
@@ -122,6 +127,14 @@ Result<Model> Train(const Corpus& corpus, const PhoneSet& phones, const Question
   for (const auto& q : questions) {
     if (q.members.size() != static_cast<size_t>(phones.size())) {
       return InvalidArgumentError("question '" + q.name + "' was built for another phone set");
+    }
+  }
+  for (const auto& u : corpus.utterances) {
+    for (size_t i = 0; i < u.phones.size(); ++i) {
+      if (u.phones[i].phone < 0 || u.phones[i].phone >= phones.size()) {
+        return InvalidArgumentError(u.id + ": phone " + std::to_string(i) + " has id " +
+                                    std::to_string(u.phones[i].phone) + ", outside the phone set");
+      }
     }
   }
   const int input_dims = static_cast<int>(corpus.marker_names.size()) * 3;

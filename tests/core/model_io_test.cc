@@ -522,8 +522,9 @@ TEST(ModelFile, RejectsHugeCountsBeforeAllocating) {
                       "m.lcm: section MARK (marker 0): name is 4294967280 bytes long"));
   EXPECT_TRUE(Rejects(with("QUES", 0, 100'001), StatusCode::kInvalidArgument,
                       "question count 100001 exceeds the limit 100000"));
-  EXPECT_TRUE(Rejects(with("KLT ", 0, 30'000), StatusCode::kInvalidArgument,
-                      "section KLT: mean has 12 values, expected 30000"));
+  // D = 30000 would need 30000 x (1 + K) doubles: refused before allocating them.
+  EXPECT_TRUE(Rejects(with("KLT ", 0, 30'000), StatusCode::kDataLoss,
+                      "section KLT: KLT mean and basis needs 960000 bytes"));
   EXPECT_TRUE(Rejects(with("KLT ", 4, 0x7fffffff), StatusCode::kInvalidArgument,
                       "section KLT: K 2147483647 exceeds the limit 30000"));
   // KLT: u32 D, u32 K, u32 12, 12 doubles, u32 basis count at 108.

@@ -68,7 +68,9 @@ TEST(FrameRate, ParsesDecimalAndRationalRates) {
   EXPECT_EQ(r, (FrameRate{100, 1}));
   ASSERT_TRUE(ParseFrameRate("29.97", &r));
   EXPECT_EQ(r, (FrameRate{30000, 1001}));
-  for (const char* bad : {"", "abc", "0", "-5", "1/0", "60/", "nan", "1e9"}) {
+  ASSERT_TRUE(ParseFrameRate("59.945", &r));
+  EXPECT_EQ(r, (FrameRate{11989, 200}));  // not silently 59.94
+  for (const char* bad : {"", "abc", "0", "-5", "1/0", "60/", "nan", "1e9", "0.0001"}) {
     EXPECT_FALSE(ParseFrameRate(bad, &r)) << bad;
   }
 }
@@ -188,6 +190,15 @@ TEST(Synthesis, MarkerSubsetSelectsTheSameValuesAsTheFullFrame) {
       EXPECT_EQ((*sub)[f * 6 + 3 + a], (*full)[f * 9 + a]);
     }
   }
+}
+
+TEST(Synthesis, WholeSequenceSynthesisRefusesMoreFramesThanItsLimit) {
+  auto synth = TinySynthesizer();
+  SynthesisOptions opt;
+  opt.max_whole_sequence_frames = 100;
+  auto r = SynthesizeFrames(synth, {{Id("aa"), 0, 10 * kTicksPerSecond}}, opt);
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(r.status().message().find("600 frames"), std::string::npos) << r.status().message();
 }
 
 TEST(Synthesis, OutputRateChangesTheFrameGrid) {

@@ -116,3 +116,37 @@ TEST(Train, RejectsBadOptions) {
 
 }  // namespace
 }  // namespace lipcart
+
+namespace lipcart {
+namespace {
+
+TEST(Train, SparseSilenceBacksOffToATreeThatContainsSilence) {
+  auto utts = GeneratedUtterances(12, 21);
+  const PhoneSet& phones = DefaultEnglishPhoneSet();
+  // Relabel every silence as "ah", so silence has no targets of its own.
+  for (auto& u : utts) {
+    for (auto& p : u.phones) {
+      if (p.phone == phones.silence()) p.phone = *phones.Find("ah");
+    }
+  }
+  auto corpus = MakeCorpus(std::move(utts), CorpusOptions{});
+  auto model = Train(*corpus, phones, DefaultQuestions(phones), TrainingOptions{});
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  const Tree& t = model->trees[static_cast<size_t>(
+      model->tree_for_phone[static_cast<size_t>(phones.silence())])];
+  EXPECT_EQ(t.name, "~All");
+}
+
+TEST(MakeCorpus, RejectsTracksAtAnotherRateOrWithWrongColumns) {
+  auto utts = GeneratedUtterances(2, 4);
+  utts[1].track.rate_hz = 100;
+  EXPECT_NE(MakeCorpus(utts, CorpusOptions{}).status().message().find("not the corpus rate"),
+            std::string::npos);
+  utts = GeneratedUtterances(2, 4);
+  utts[0].track.positions.conservativeResize(Eigen::NoChange, 10);
+  EXPECT_NE(MakeCorpus(utts, CorpusOptions{}).status().message().find("columns for 58 markers"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace lipcart

@@ -177,6 +177,10 @@ int RunModel(const EvalArgs& a) {
   if (!corpus.ok()) {
     return Fail(corpus.status().WithContext("corpus " + a.corpus + " for model " + path));
   }
+  if (model->head_frame.enabled()) {
+    // The model lives in its head frame; compare there (the mean pose too).
+    if (auto st = StabiliseCorpus(model->head_frame, &*corpus); !st.ok()) return Fail(st);
+  }
   const std::string split = a.split.empty() ? "test" : a.split;
   EvalOptions eopt;
   eopt.test_split_only = split == "test";

@@ -31,6 +31,11 @@ int RunInspect(const InspectArgs& a) {
               static_cast<long long>(m.summary.utterances),
               static_cast<long long>(m.summary.frames), static_cast<long long>(m.summary.phones),
               static_cast<unsigned long long>(m.summary.corpus_hash));
+  if (m.head_frame.enabled()) {
+    std::string names;
+    for (const auto& n : m.head_frame.rigid_markers) names += (names.empty() ? "" : ",") + n;
+    std::printf("  head frame   stabilised on %s (frames are in the head frame)\n", names.c_str());
+  }
   if (a.questions) std::printf("%s", FormatHtkQuestions(m.questions, m.phones).c_str());
   bool found = a.tree.empty();
   for (const auto& t : m.trees) {

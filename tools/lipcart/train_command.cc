@@ -1,4 +1,5 @@
 // `lipcart train`: corpus directory -> model file, with a training report.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -17,6 +18,7 @@ struct TrainArgs {
   std::string corpus, out, questions, name = "lipcart-model", rate = "60000/1001";
   std::string vertical_axis = "y", criterion = "weighted", event_rule = "prominent", split = "all";
   int threads = 0;
+  std::vector<std::string> rigid;
   TrainingOptions options;
 };
 
@@ -60,6 +62,26 @@ void PrintReport(const Model& m, double load_seconds) {
   std::printf("  time                %.2f s loading, %.2f s training\n", load_seconds, s.seconds);
 }
 
+// The head motion that --rigid removed: per utterance when there are few, else a summary.
+void PrintHeadMotion(const Corpus& corpus, const std::vector<HeadMotion>& motion) {
+  double rot = 0, trans = 0, max_rot = 0, max_trans = 0;
+  for (size_t i = 0; i < motion.size(); ++i) {
+    if (motion.size() <= 20) {
+      std::printf("  head motion %-12s %.3f deg, %.3f mm RMS\n", corpus.utterances[i].id.c_str(),
+                  motion[i].rms_rotation_deg, motion[i].rms_translation_mm);
+    }
+    rot += motion[i].rms_rotation_deg;
+    trans += motion[i].rms_translation_mm;
+    max_rot = std::max(max_rot, motion[i].rms_rotation_deg);
+    max_trans = std::max(max_trans, motion[i].rms_translation_mm);
+  }
+  const double n = static_cast<double>(std::max<size_t>(1, motion.size()));
+  std::printf(
+      "head motion removed (RMS per utterance): rotation mean %.3f max %.3f deg, "
+      "translation mean %.3f max %.3f mm\n",
+      rot / n, max_rot, trans / n, max_trans);
+}
+
 int RunTrain(TrainArgs& a) {
   CorpusOptions copt;
   if (!ParseFrameRate(a.rate.c_str(), &copt.frame_rate)) {
@@ -97,8 +119,15 @@ int RunTrain(TrainArgs& a) {
   }
   const double load_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  HeadFrame head;
+  if (!a.rigid.empty()) {
+    auto motion = StabiliseCorpus(a.rigid, &*corpus, &head);
+    if (!motion.ok()) return Fail(motion.status().WithContext("--rigid"));
+    PrintHeadMotion(*corpus, *motion);
+  }
   auto model = Train(*corpus, phones, questions, a.options, a.threads);
   if (!model.ok()) return Fail(model.status());
+  model->head_frame = head;
   model->name = a.name;
   PrintReport(*model, load_s);
   if (auto st = WriteModelFile(*model, a.out); !st.ok()) return Fail(st);
@@ -142,7 +171,7 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--min-excursion", args->options.min_event_excursion_mm,
                   "Lip event hysteresis (mm)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(CLI::Range(1e-6, 1000.0));
   cmd->add_option("--split-criterion", args->criterion, "weighted or sum-of-means")
       ->capture_default_str()
       ->check(CLI::IsMember({"weighted", "sum-of-means"}));
@@ -159,6 +188,9 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
                   "all, or train (leave out the test set: ids with number mod 5 == 0)")
       ->capture_default_str()
       ->check(CLI::IsMember({"all", "train"}));
+  cmd->add_option("--rigid", args->rigid,
+                  "Head-stabilise on these rigid markers (comma-separated, at least 3) first")
+      ->delimiter(',');
   cmd->add_option("--threads", args->threads, "Tree-growing threads (0 = all cores)")
       ->capture_default_str();
   cmd->callback([args, exit_code] { *exit_code = RunTrain(*args); });

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lipcart/head_frame.h"
 #include "lipcart/labels.h"
 #include "lipcart/marker_track.h"
 #include "lipcart/phone_set.h"
@@ -70,6 +71,13 @@ Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phon
 
 // Builds a corpus from utterances already in memory (same checks on markers).
 Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions& options);
+
+// Fits a head frame to every utterance of `corpus` and aligns them all to it; returns the
+// head motion removed from each utterance (same order).
+Result<std::vector<HeadMotion>> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
+                                                Corpus* corpus, HeadFrame* frame);
+// Aligns every utterance to an existing head frame (evaluation against a --rigid model).
+Status StabiliseCorpus(const HeadFrame& frame, Corpus* corpus);
 
 // Converts label segments to phones of `phones`; errors name `source` and the line.
 Result<std::vector<TimedPhone>> LabelsToPhones(const std::vector<LabelSegment>& labels,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lipcart/events.h"
+#include "lipcart/head_frame.h"
 #include "lipcart/klt.h"
 #include "lipcart/phone_set.h"
 #include "lipcart/questions.h"
@@ -53,6 +54,9 @@ struct Model {
   std::vector<int32_t> tree_for_phone;  // PhoneId -> index into trees, for every phone
   TrainingOptions training;
   TrainingSummary summary;
+  // Set when trained with --rigid: the corpus was aligned to this head frame, so the KLT,
+  // the targets and synthesized frames are all in it.
+  HeadFrame head_frame;
 
   int output_dims() const { return static_cast<int>(marker_names.size()) * 3; }
   int dims() const { return klt.dims(); }

@@ -47,6 +47,10 @@ struct SynthesisOptions {
   std::optional<FrameRate> output_rate;
   // Marker indices to output, in this order; all markers when empty.
   std::vector<int> markers;
+  // Whole-sequence synthesis (SynthesizeFrames, SynthesizeTrack) holds every frame in
+  // memory, so it refuses utterances longer than this (ResourceExhausted). 1e6 frames is
+  // 4.6 hours at 59.94 Hz, 700 MB at 174 floats. Streams have no such limit.
+  int64_t max_whole_sequence_frames = 1'000'000;
 };
 
 // The read-only, shareable part of synthesis: the model and its float copy of the KLT.
@@ -69,7 +73,8 @@ class Synthesizer {
 // each frame once it can no longer change, and Finish when the input ends. The frames are
 // bit-identical to synthesizing the whole sequence at once. A frame inside the spline
 // segment between targets i and i+1 is final once target i+2 exists; target k exists once
-// phone k+1 (its right context) has been pushed. Memory stays bounded for any length.
+// phone k+1 (its right context) has been pushed. Memory stays bounded for any length as
+// long as the caller keeps pulling frames; unpulled frames' knots are kept.
 class SynthesisStream {
  public:
   static Result<std::unique_ptr<SynthesisStream>> Create(

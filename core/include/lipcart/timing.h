@@ -28,7 +28,7 @@ struct FrameRate {
   }
 
   // Index of the last frame at or before time t: floor(t * num / (den * 1e7)).
-  // Valid for t >= 0 and t below about 1.5e14 ticks (177 days at 59.94 Hz).
+  // Valid for t >= 0 and t * num below 9.2e18 (for num = 1e6, t up to 9.2e12 ticks).
   int64_t LastFrameAtOrBefore(Ticks t) const { return (t * num) / (den * kTicksPerSecond); }
 
   // Number of frames covering [0, end] inclusive of frame 0: floor(end * rate) + 1.
@@ -39,9 +39,10 @@ struct FrameRate {
   friend bool operator==(const FrameRate&, const FrameRate&) = default;
 };
 
-// Parses "59.94", "60000/1001" or "100" into a FrameRate. Decimal rates are kept as the
-// nearest rational with denominator 1001 if that is exact to 1e-9 (NTSC family), else as
-// value*1000/1000. Returns false on malformed or non-positive input.
+// Parses "59.94", "60000/1001" or "100" into a FrameRate. A non-integer decimal within
+// 2e-6 (relative) of k*1000/1001 is taken as that NTSC-family rate (59.94 -> 60000/1001);
+// other decimals must have at most 3 decimals (value*1000/1000, reduced). Returns false on
+// malformed input and on rates that are not valid().
 bool ParseFrameRate(const char* text, FrameRate* out);
 
 }  // namespace lipcart

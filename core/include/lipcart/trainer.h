@@ -19,7 +19,7 @@ struct PhoneTarget {
 };
 
 // Indices of the utterances the KLT is fitted on: every utterance i for which
-// floor((i + 1) f) > floor(i f), i.e. evenly spread, deterministic, round(n f) of them
+// floor((i + 1) f) > floor(i f), i.e. evenly spread, deterministic, floor(n f) of them
 // (at least one).
 std::vector<int> KltUtterances(int num_utterances, double fraction);
 
