@@ -1,0 +1,66 @@
+// The load tester behind `lipcart-client load`: N concurrent Animate calls, restarted as they
+// finish, for a fixed time, on gRPC's callback API (no thread per stream).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "lipcart/client/client.h"
+
+namespace lipcart::client {
+
+inline constexpr int kMaxLoadConcurrency = 5000;
+inline constexpr double kMaxLoadDurationS = 3600.0;
+
+struct LoadOptions {
+  std::string server = "127.0.0.1:50051";
+  int concurrency = 1;     // calls open at once, 1..kMaxLoadConcurrency
+  double duration_s = 10;  // seconds of load, (0, kMaxLoadDurationS]; open calls are then cancelled
+  bool paced = false;      // PACING_REALTIME: also measure per-frame lateness
+  bool allow_remote = false;       // by default only loopback (and unix:) targets are accepted
+  std::vector<TimedPhone> phones;  // one utterance; empty = a built-in 1.2 s "hello world"
+  std::string model;               // empty = the server's default
+  bool int16 = false;              // ENCODING_INT16
+  // Frames per chunk; 0 = the server's default for fast calls and 1 for paced ones, so that
+  // lateness measures pacing rather than chunking.
+  uint32_t frames_per_chunk = 0;
+  FrameRate rate;  // requested output rate; frame n is due n / rate after the call starts
+  // Latency samples kept per metric (reservoir sampling beyond this), which bounds memory.
+  size_t max_samples = 1'000'000;
+  // Channels the calls are spread over (0 = one per 100 calls, at most 16).
+  int channels = 0;
+};
+
+struct LoadReport {
+  double elapsed_s = 0;
+  int concurrency = 0;
+  bool paced = false;
+  int64_t calls_started = 0;
+  int64_t calls_ok = 0;  // finished with OK (calls cut off at the end are not counted)
+  int64_t chunks = 0;
+  int64_t frames = 0;
+  int64_t bytes = 0;  // serialized FrameChunk bytes received
+  double frames_per_s = 0;
+  double mb_per_s = 0;  // 1e6 bytes per second
+  // From the call's start to its first chunk, ms.
+  double ttff_p50_ms = 0, ttff_p95_ms = 0, ttff_p99_ms = 0;
+  // Paced only: arrival - (call start + n / rate) per frame, ms.
+  double lateness_p50_ms = 0, lateness_p99_ms = 0;
+  std::map<std::string, int64_t> errors;  // gRPC code name -> calls
+};
+
+// Runs the load; fails only on bad options (INVALID_ARGUMENT) or a refused remote address.
+Result<LoadReport> RunLoad(const LoadOptions& options);
+
+// Nearest-rank percentile (p in [0, 100]) of `samples`; 0 when empty.
+double Percentile(std::vector<double> samples, double p);
+
+// Whether a gRPC target names this machine: 127.0.0.0/8, ::1, localhost or unix:.
+bool IsLoopbackAddress(const std::string& target);
+
+std::string FormatReportTable(const LoadReport& report);
+std::string FormatReportJson(const LoadReport& report);
+
+}  // namespace lipcart::client

@@ -1,0 +1,52 @@
+// Prometheus metrics of the service. Counting is lock-free (prometheus-cpp atomics); the
+// optional Exposer serves /metrics on its own thread. Nothing here is per frame except
+// an atomic add per chunk.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "lipcart/status.h"
+
+namespace prometheus {
+class Counter;
+class Exposer;
+class Gauge;
+class Histogram;
+class Registry;
+template <typename T>
+class Family;
+}  // namespace prometheus
+
+namespace lipcart::server {
+
+class Metrics {
+ public:
+  Metrics();
+  ~Metrics();
+
+  // Serves the metrics over HTTP at `address` (host:port). Fails if it cannot bind.
+  Status Expose(const std::string& address);
+
+  void StreamStarted();
+  void StreamEnded();
+  void FramesSent(int64_t frames);
+  void TimeToFirstFrame(double seconds);
+  // How late a REALTIME chunk went out relative to its last frame's due time, s (>= 0).
+  void Lateness(double seconds);
+  // One finished call with this gRPC status code (OK included), by its name.
+  void CallFinished(int grpc_code);
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  prometheus::Gauge* active_ = nullptr;
+  prometheus::Counter* total_ = nullptr;
+  prometheus::Counter* frames_ = nullptr;
+  prometheus::Histogram* first_frame_ = nullptr;
+  prometheus::Histogram* lateness_ = nullptr;
+  prometheus::Family<prometheus::Counter>* finished_ = nullptr;
+  prometheus::Counter* by_code_[17] = {};
+};
+
+}  // namespace lipcart::server

@@ -1,0 +1,48 @@
+// Server configuration: every knob of lipcart-server, with its default and unit. main.cc
+// binds flags and environment variables to these fields and nothing else.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lipcart::server {
+
+// Per-request limits. They bound the work and memory one call can cause.
+struct Limits {
+  int64_t max_phones = 100'000;        // phones per request (Animate) or stream (AnimateStream)
+  double max_duration_seconds = 3600;  // end time of the last phone, s
+  uint32_t max_frames_per_chunk = 1000;
+  uint32_t default_frames_per_chunk = 30;
+};
+
+struct Options {
+  // host:port; port 0 picks a free port (see Server::port()).
+  std::string listen_address = "127.0.0.1:50051";
+  // Model files to load; the first is the default unless default_model names another.
+  std::vector<std::string> model_paths;
+  // A directory searched recursively for *.lcm files, loaded in path order.
+  std::string models_dir;
+  // Name (Model::name) of the default model; empty = the first one loaded.
+  std::string default_model;
+  Limits limits;
+  // Streaming calls (Animate + AnimateStream) served at once; more get RESOURCE_EXHAUSTED.
+  int max_concurrent_streams = 4096;
+  // Largest request message accepted, bytes (gRPC's receive limit).
+  int max_message_bytes = 64 << 20;
+  // PEM files; both set = TLS, both empty = plaintext.
+  std::string tls_cert_path;
+  std::string tls_key_path;
+  // host:port of the Prometheus /metrics endpoint; empty = no endpoint (metrics still count).
+  std::string metrics_address;
+  // spdlog level name: trace, debug, info, warn, error, critical, off.
+  std::string log_level = "info";
+  // On shutdown, open streams get this long to finish before they are cancelled, s.
+  double shutdown_grace_seconds = 10;
+};
+
+// The default model file when neither paths nor a directory is given: $LIPCART_MODEL, else
+// models/default/model.lcm next to an installed or built binary, else in the source tree.
+std::string DefaultModelPath();
+
+}  // namespace lipcart::server

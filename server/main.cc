@@ -1,0 +1,83 @@
+// lipcart-server: binds flags and environment variables to server::Options, starts the
+// server, and drains it on SIGTERM/SIGINT. All behaviour lives in lipcart_server.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "lipcart/server/server.h"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+
+// Only sets a flag: everything else is unsafe in a signal handler.
+extern "C" void OnSignal(int) { g_stop = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  lipcart::server::Options o;
+  CLI::App app{"lipcart-server: the lipcart.v1.Animator gRPC service"};
+  app.add_option("--listen", o.listen_address, "host:port to listen on (port 0 = any free)")
+      ->envname("LIPCART_LISTEN")
+      ->capture_default_str();
+  app.add_option("--model", o.model_paths,
+                 "model file to load (repeatable; the first is the default)")
+      ->envname("LIPCART_MODELS")
+      ->delimiter(',');
+  app.add_option("--models-dir", o.models_dir, "directory searched recursively for *.lcm models")
+      ->envname("LIPCART_MODELS_DIR");
+  app.add_option("--default-model", o.default_model, "name of the default model")
+      ->envname("LIPCART_DEFAULT_MODEL");
+  app.add_option("--max-phones", o.limits.max_phones, "phones per request or stream")
+      ->envname("LIPCART_MAX_PHONES")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-duration", o.limits.max_duration_seconds,
+                 "latest phone end time accepted, seconds")
+      ->envname("LIPCART_MAX_DURATION")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-streams", o.max_concurrent_streams,
+                 "concurrent Animate/AnimateStream calls; more get RESOURCE_EXHAUSTED")
+      ->envname("LIPCART_MAX_STREAMS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-message-bytes", o.max_message_bytes, "largest request message, bytes")
+      ->envname("LIPCART_MAX_MESSAGE_BYTES")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--tls-cert", o.tls_cert_path, "PEM certificate chain (with --tls-key: TLS)")
+      ->envname("LIPCART_TLS_CERT");
+  app.add_option("--tls-key", o.tls_key_path, "PEM private key")->envname("LIPCART_TLS_KEY");
+  app.add_option("--metrics", o.metrics_address, "host:port for Prometheus /metrics (off if empty)")
+      ->envname("LIPCART_METRICS");
+  app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|critical|off")
+      ->envname("LIPCART_LOG_LEVEL")
+      ->capture_default_str();
+  app.add_option("--shutdown-grace", o.shutdown_grace_seconds,
+                 "seconds open streams get to finish on SIGTERM/SIGINT")
+      ->envname("LIPCART_SHUTDOWN_GRACE")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_level(spdlog::level::from_str(o.log_level));
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+
+  auto server = lipcart::server::Server::BuildAndStart(o);
+  if (!server.ok()) {
+    spdlog::error("{}", server.status().ToString());
+    return server.status().code() == lipcart::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  // The main thread polls the flag; a 100 ms tick is invisible next to a 10 s grace.
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  spdlog::info("signal received");
+  (*server)->Shutdown();
+  return 0;
+}

@@ -1,0 +1,68 @@
+#include "lipcart/server/call_context.h"
+
+namespace lipcart::server {
+
+StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
+  // Reserve first, then check: two racing calls can never both take the last slot.
+  const int before = ctx_->active_streams.fetch_add(1);
+  acquired_ = before < ctx_->max_concurrent_streams;
+  if (!acquired_) {
+    ctx_->active_streams.fetch_sub(1);
+    return;
+  }
+  ctx_->metrics->StreamStarted();
+}
+
+StreamSlot::~StreamSlot() {
+  if (!acquired_) return;
+  ctx_->active_streams.fetch_sub(1);
+  ctx_->metrics->StreamEnded();
+}
+
+FramePump::FramePump(ServiceContext* ctx, CallConfig config,
+                     std::unique_ptr<SynthesisStream> stream, Clock::time_point call_start)
+    : ctx_(ctx),
+      config_(std::move(config)),
+      stream_(std::move(stream)),
+      encoder_(config_.encoding, config_.frames_per_chunk, stream_->frame_dims(), stream_->rate()),
+      start_(call_start) {}
+
+bool FramePump::HasChunk() const {
+  if (last_built_) return false;
+  return stream_->FramesReady() > 0 || stream_->done();
+}
+
+FramePump::Clock::duration FramePump::BuildChunk() {
+  const uint32_t frames = encoder_.Fill(stream_.get());
+  last_built_ = encoder_.chunk().last();
+  if (!config_.realtime || frames == 0) {
+    due_ = Clock::now();
+    return Clock::duration::zero();
+  }
+  // Frame n is due n / rate after the call started; a chunk goes when its last frame is due.
+  const int64_t last_frame = encoder_.chunk().first_frame() + frames - 1;
+  due_ = start_ + std::chrono::duration_cast<Clock::duration>(
+                      std::chrono::duration<double>(stream_->rate().FrameSeconds(last_frame)));
+  const auto now = Clock::now();
+  return due_ > now ? due_ - now : Clock::duration::zero();
+}
+
+void FramePump::OnWrite() {
+  const auto now = Clock::now();
+  const uint32_t frames = encoder_.chunk().frame_count();
+  ctx_->metrics->FramesSent(frames);
+  if (!first_written_ && frames > 0) {
+    first_written_ = true;
+    ctx_->metrics->TimeToFirstFrame(std::chrono::duration<double>(now - start_).count());
+  }
+  if (config_.realtime && frames > 0) {
+    ctx_->metrics->Lateness(std::max(0.0, std::chrono::duration<double>(now - due_).count()));
+  }
+}
+
+std::chrono::system_clock::time_point FramePump::AlarmDeadline(Clock::duration delay) {
+  return std::chrono::system_clock::now() +
+         std::chrono::duration_cast<std::chrono::system_clock::duration>(delay);
+}
+
+}  // namespace lipcart::server

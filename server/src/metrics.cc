@@ -1,0 +1,85 @@
+#include "lipcart/server/metrics.h"
+
+#include <prometheus/counter.h>
+#include <prometheus/exposer.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <exception>
+
+namespace lipcart::server {
+
+namespace {
+
+const char* const kCodeNames[17] = {
+    "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+    "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+    "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+    "DATA_LOSS", "UNAUTHENTICATED"};
+
+}  // namespace
+
+Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  using prometheus::BuildCounter;
+  using prometheus::BuildGauge;
+  using prometheus::BuildHistogram;
+  active_ = &BuildGauge()
+                 .Name("lipcart_streams_active")
+                 .Help("Streaming calls in progress")
+                 .Register(*registry_)
+                 .Add({});
+  total_ = &BuildCounter()
+                .Name("lipcart_streams_total")
+                .Help("Streaming calls started")
+                .Register(*registry_)
+                .Add({});
+  frames_ = &BuildCounter()
+                 .Name("lipcart_frames_sent_total")
+                 .Help("Frames written to clients")
+                 .Register(*registry_)
+                 .Add({});
+  const prometheus::Histogram::BucketBoundaries latency = {
+      0.0001, 0.00025, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 1};
+  first_frame_ = &BuildHistogram()
+                      .Name("lipcart_time_to_first_frame_seconds")
+                      .Help("From call start to the first chunk's write")
+                      .Register(*registry_)
+                      .Add({}, latency);
+  lateness_ = &BuildHistogram()
+                   .Name("lipcart_frame_lateness_seconds")
+                   .Help("REALTIME: write time minus the due time of the chunk's last frame")
+                   .Register(*registry_)
+                   .Add({}, latency);
+  finished_ = &BuildCounter()
+                   .Name("lipcart_calls_finished_total")
+                   .Help("Finished calls by gRPC status code")
+                   .Register(*registry_);
+  for (int c = 0; c < 17; ++c) by_code_[c] = &finished_->Add({{"code", kCodeNames[c]}});
+}
+
+Metrics::~Metrics() = default;
+
+Status Metrics::Expose(const std::string& address) {
+  try {
+    exposer_ = std::make_unique<prometheus::Exposer>(address);
+    exposer_->RegisterCollectable(registry_);
+  } catch (const std::exception& e) {
+    return IoError("cannot serve metrics on " + address + ": " + e.what());
+  }
+  return Status::Ok();
+}
+
+void Metrics::StreamStarted() {
+  active_->Increment();
+  total_->Increment();
+}
+void Metrics::StreamEnded() { active_->Decrement(); }
+void Metrics::FramesSent(int64_t frames) { frames_->Increment(static_cast<double>(frames)); }
+void Metrics::TimeToFirstFrame(double seconds) { first_frame_->Observe(seconds); }
+void Metrics::Lateness(double seconds) { lateness_->Observe(seconds); }
+void Metrics::CallFinished(int grpc_code) {
+  by_code_[grpc_code >= 0 && grpc_code < 17 ? grpc_code : 2]->Increment();
+}
+
+}  // namespace lipcart::server

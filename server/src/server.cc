@@ -1,0 +1,128 @@
+#include "lipcart/server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace lipcart::server {
+
+namespace {
+
+Result<std::string> ReadFile(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return IoError(std::string("cannot read the TLS ") + what + " file " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Options& options) {
+  if (options.tls_cert_path.empty() && options.tls_key_path.empty()) {
+    return grpc::InsecureServerCredentials();
+  }
+  if (options.tls_cert_path.empty() || options.tls_key_path.empty()) {
+    return InvalidArgumentError("TLS needs both a certificate and a key file");
+  }
+  auto cert = ReadFile(options.tls_cert_path, "certificate");
+  if (!cert.ok()) return cert.status();
+  auto key = ReadFile(options.tls_key_path, "key");
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Server>> Server::BuildAndStart(const Options& options) {
+  auto registry = ModelRegistry::Load(options);
+  if (!registry.ok()) return registry.status();
+  return BuildAndStart(options, std::move(registry).value());
+}
+
+Result<std::unique_ptr<Server>> Server::BuildAndStart(const Options& options,
+                                                      ModelRegistry registry) {
+  if (registry.empty()) return FailedPreconditionError("no model is loaded");
+  std::unique_ptr<Server> server(new Server(options, std::move(registry)));
+  LIPCART_RETURN_IF_ERROR(server->Start());
+  return server;
+}
+
+Server::Server(const Options& options, ModelRegistry registry)
+    : options_(options), registry_(std::move(registry)) {
+  context_.registry = &registry_;
+  context_.limits = options_.limits;
+  context_.max_concurrent_streams = options_.max_concurrent_streams;
+  context_.metrics = &metrics_;
+  service_ = std::make_unique<AnimatorService>(&context_);
+}
+
+Server::~Server() { Shutdown(std::chrono::milliseconds(0)); }
+
+Status Server::Start() {
+  spdlog::set_level(spdlog::level::from_str(options_.log_level));
+  if (!options_.metrics_address.empty()) {
+    LIPCART_RETURN_IF_ERROR(metrics_.Expose(options_.metrics_address));
+  }
+  auto credentials = Credentials(options_);
+  if (!credentials.ok()) return credentials.status();
+
+  // Both are process-wide switches that must be set before any builder runs.
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options_.listen_address, *credentials, &port_);
+  builder.RegisterService(service_.get());
+  builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    server_.reset();
+    return IoError("cannot listen on " + options_.listen_address);
+  }
+  // Models are loaded before the server exists, so SERVING is true from the first call.
+  server_->GetHealthCheckService()->SetServingStatus(true);
+  spdlog::info("lipcart-server listening on {} (port {}, {})", options_.listen_address, port_,
+               options_.tls_cert_path.empty() ? "plaintext" : "TLS");
+  for (const auto& name : registry_.names()) {
+    auto synth = registry_.Find(name);
+    spdlog::info("model '{}'{}: {} markers, {} KLT dims, {}/{} Hz", name,
+                 name == registry_.default_name() ? " (default)" : "",
+                 (*synth)->model().marker_names.size(), (*synth)->model().dims(),
+                 (*synth)->model().frame_rate.num, (*synth)->model().frame_rate.den);
+  }
+  if (!options_.metrics_address.empty()) {
+    spdlog::info("metrics on http://{}/metrics", options_.metrics_address);
+  }
+  return Status::Ok();
+}
+
+void Server::Shutdown() {
+  Shutdown(
+      std::chrono::milliseconds(static_cast<int64_t>(options_.shutdown_grace_seconds * 1000.0)));
+}
+
+void Server::Shutdown(std::chrono::milliseconds grace) {
+  std::lock_guard lock(shutdown_mu_);
+  if (shut_down_ || !server_) return;
+  shut_down_ = true;
+  spdlog::info("shutting down: NOT_SERVING, {} open streams get {} ms to finish", active_streams(),
+               grace.count());
+  server_->GetHealthCheckService()->SetServingStatus(false);
+  // Stops new calls at once; waits for open ones until the deadline, then cancels them
+  // (the reactors honour OnCancel), and returns when all have ended.
+  server_->Shutdown(std::chrono::system_clock::now() + grace);
+  server_->Wait();
+  spdlog::info("shut down");
+}
+
+void Server::Wait() {
+  if (server_) server_->Wait();
+}
+
+}  // namespace lipcart::server

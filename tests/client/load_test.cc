@@ -1,0 +1,104 @@
+// The load tester core against the baseline, and its helpers.
+#include "load.h"
+
+#include <gtest/gtest.h>
+
+#include "test_server.h"
+
+namespace lipcart::client {
+namespace {
+
+TEST_F(BaselineTest, RunLoadAtConcurrencyFourForOneSecondReportsFramesAndNoErrors) {
+  LoadOptions options;
+  options.server = server_->address();
+  options.concurrency = 4;
+  options.duration_s = 1.0;
+  auto report = RunLoad(options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_GT(report->frames, 0);
+  EXPECT_GT(report->calls_ok, 0);
+  EXPECT_GT(report->frames_per_s, 0);
+  EXPECT_GT(report->mb_per_s, 0);
+  EXPECT_GT(report->ttff_p50_ms, 0);
+  EXPECT_LE(report->ttff_p50_ms, report->ttff_p99_ms);
+  EXPECT_TRUE(report->errors.empty()) << FormatReportJson(*report);
+  EXPECT_GE(report->elapsed_s, 0.9);
+  EXPECT_LT(report->elapsed_s, 5.0);
+}
+
+TEST_F(BaselineTest, PacedLoadReportsSmallLateness) {
+  LoadOptions options;
+  options.server = server_->address();
+  options.concurrency = 4;
+  options.duration_s = 1.0;
+  options.paced = true;
+  options.phones = {{"sil", 0, 5'000'000}};
+  auto report = RunLoad(options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_GT(report->frames, 0);
+  EXPECT_TRUE(report->errors.empty()) << FormatReportJson(*report);
+  EXPECT_GE(report->lateness_p50_ms, 0.0);
+  EXPECT_LT(report->lateness_p50_ms, 50.0);
+}
+
+TEST(RunLoad, ErrorsAreCountedByCode) {
+  LoadOptions options;
+  options.server = "127.0.0.1:1";  // nothing listens on port 1
+  options.concurrency = 2;
+  options.duration_s = 0.3;
+  auto report = RunLoad(options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_EQ(report->frames, 0);
+  EXPECT_GT(report->errors["UNAVAILABLE"], 0);
+}
+
+TEST(RunLoad, RefusesRemoteAddressesAndOutOfRangeOptions) {
+  LoadOptions options;
+  options.server = "example.com:50051";
+  EXPECT_EQ(RunLoad(options).status().code(), Code::kPermissionDenied);
+  options.server = "127.0.0.1:50051";
+  options.concurrency = kMaxLoadConcurrency + 1;
+  EXPECT_EQ(RunLoad(options).status().code(), Code::kInvalidArgument);
+  options.concurrency = 1;
+  options.duration_s = 3601;
+  EXPECT_EQ(RunLoad(options).status().code(), Code::kInvalidArgument);
+}
+
+TEST(Percentile, HasKnownAnswers) {
+  std::vector<double> hundred;
+  for (int i = 100; i >= 1; --i) hundred.push_back(i);
+  EXPECT_EQ(Percentile(hundred, 50), 50);
+  EXPECT_EQ(Percentile(hundred, 95), 95);
+  EXPECT_EQ(Percentile(hundred, 99), 99);
+  EXPECT_EQ(Percentile(hundred, 100), 100);
+  EXPECT_EQ(Percentile(hundred, 0), 1);
+  EXPECT_EQ(Percentile({7}, 99), 7);
+  EXPECT_EQ(Percentile({1, 2, 3, 4}, 50), 2);
+  EXPECT_EQ(Percentile({}, 50), 0);
+}
+
+TEST(IsLoopbackAddress, AcceptsOnlyThisMachine) {
+  EXPECT_TRUE(IsLoopbackAddress("127.0.0.1:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("localhost:1"));
+  EXPECT_TRUE(IsLoopbackAddress("[::1]:50051"));
+  EXPECT_TRUE(IsLoopbackAddress("ipv4:127.0.0.2:5"));
+  EXPECT_TRUE(IsLoopbackAddress("unix:/tmp/x.sock"));
+  EXPECT_FALSE(IsLoopbackAddress("10.0.0.1:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("example.com:50051"));
+  EXPECT_FALSE(IsLoopbackAddress("[2001:db8::1]:50051"));
+}
+
+TEST(FormatReport, TableAndJsonNameEveryField) {
+  LoadReport r;
+  r.paced = true;
+  r.errors["UNAVAILABLE"] = 3;
+  const std::string table = FormatReportTable(r), json = FormatReportJson(r);
+  for (const char* field : {"frames_per_s", "mb_per_s", "ttff_p99_ms", "lateness_p99_ms"}) {
+    EXPECT_NE(table.find(field), std::string::npos) << field;
+    EXPECT_NE(json.find(field), std::string::npos) << field;
+  }
+  EXPECT_NE(json.find("\"UNAVAILABLE\": 3"), std::string::npos) << json;
+}
+
+}  // namespace
+}  // namespace lipcart::client
