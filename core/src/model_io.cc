@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <optional>
 #include <string>
@@ -543,6 +544,28 @@ Status WriteModelFile(const Model& model, const std::filesystem::path& path) {
 Result<Model> ReadModelFile(const std::filesystem::path& path) {
   LIPCART_ASSIGN_OR_RETURN(const std::string bytes, ReadFileBytes(path, kMaxFileBytes));
   return ParseModel(bytes, path.string());
+}
+
+std::string DefaultModelPath(const std::string& source_dir) {
+  if (const char* env = std::getenv("LIPCART_MODEL"); env && *env) return env;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> candidates;
+  if (!ec) {
+    // Installed: <prefix>/bin/tool -> <prefix>/share/lipcart/models/default.
+    candidates.push_back(exe.parent_path().parent_path() /
+                         "share/lipcart/models/default/model.lcm");
+    // Built in <src>/build/...: some parent holds models/default.
+    for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+      candidates.push_back(p / "models/default/model.lcm");
+    }
+  }
+  candidates.push_back(fs::path(source_dir) / "models/default/model.lcm");
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return c.string();
+  }
+  return candidates.back().string();
 }
 
 }  // namespace lipcart

@@ -12,25 +12,7 @@ namespace lipcart::server {
 
 namespace fs = std::filesystem;
 
-// Copied from tools/lipcart/common.cc so the server finds the same model as the CLI.
-std::string DefaultModelPath() {
-  if (const char* env = std::getenv("LIPCART_MODEL"); env && *env) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  std::vector<fs::path> candidates;
-  if (!ec) {
-    candidates.push_back(exe.parent_path().parent_path() /
-                         "share/lipcart/models/default/model.lcm");
-    for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
-      candidates.push_back(p / "models/default/model.lcm");
-    }
-  }
-  candidates.push_back(fs::path(LIPCART_SOURCE_DIR) / "models/default/model.lcm");
-  for (const auto& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return c.string();
-  }
-  return (fs::path(LIPCART_SOURCE_DIR) / "models/default/model.lcm").string();
-}
+std::string DefaultModelPath() { return lipcart::DefaultModelPath(LIPCART_SOURCE_DIR); }
 
 Result<ModelRegistry> ModelRegistry::Load(const Options& options) {
   std::vector<std::string> paths = options.model_paths;

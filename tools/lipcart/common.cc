@@ -17,27 +17,7 @@ int Fail(const Status& status) {
              : 1;
 }
 
-std::string DefaultModelPath() {
-  if (const char* env = std::getenv("LIPCART_MODEL"); env && *env) return env;
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  std::vector<fs::path> candidates;
-  if (!ec) {
-    // Installed: <prefix>/bin/lipcart -> <prefix>/share/lipcart/models/default.
-    candidates.push_back(exe.parent_path().parent_path() /
-                         "share/lipcart/models/default/model.lcm");
-    // Built in <src>/build/tools/lipcart/lipcart -> <src>/models/default.
-    for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
-      candidates.push_back(p / "models/default/model.lcm");
-    }
-  }
-  candidates.push_back(fs::path(LIPCART_SOURCE_DIR) / "models/default/model.lcm");
-  for (const auto& c : candidates) {
-    if (fs::is_regular_file(c, ec)) return c.string();
-  }
-  return (fs::path(LIPCART_SOURCE_DIR) / "models/default/model.lcm").string();
-}
+std::string DefaultModelPath() { return lipcart::DefaultModelPath(LIPCART_SOURCE_DIR); }
 
 Result<Model> LoadModelOrDefault(const std::string& path, std::string* used_path) {
   const std::string file = path.empty() ? DefaultModelPath() : path;

@@ -25,4 +25,10 @@ Status WriteModelFile(const Model& model, const std::filesystem::path& path);
 Result<Model> ParseModel(std::string_view bytes, std::string_view source);
 Result<Model> ReadModelFile(const std::filesystem::path& path);
 
+// Where the bundled default model is: $LIPCART_MODEL if set; else the first existing of
+// <prefix>/share/lipcart/models/default/model.lcm next to the running executable,
+// models/default/model.lcm in any parent directory of the executable, and the same under
+// `source_dir` (the source tree a build came from). If none exists, the last candidate.
+std::string DefaultModelPath(const std::string& source_dir);
+
 }  // namespace lipcart
