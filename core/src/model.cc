@@ -10,16 +10,6 @@
 namespace lipcart {
 namespace {
 
-// Largest valid value of each stored enum. Update these when an enumerator is added.
-constexpr int kMaxKind = static_cast<int>(PhoneKind::kConsonant);
-constexpr int kMaxHeight = static_cast<int>(VowelHeight::kLow);
-constexpr int kMaxBackness = static_cast<int>(VowelBackness::kBack);
-constexpr int kMaxPlace = static_cast<int>(Place::kLabiovelar);
-constexpr int kMaxManner = static_cast<int>(Manner::kFlap);
-constexpr int kMaxSide = static_cast<int>(ContextSide::kRight);
-constexpr int kMaxEventRule = static_cast<int>(EventRule::kNearestCentre);
-constexpr int kMaxCriterion = static_cast<int>(SplitCriterion::kWeighted);
-
 Status Invalid(std::string m) { return InvalidArgumentError(std::move(m)); }
 
 std::string Quoted(const std::string& s) { return "'" + s + "'"; }
@@ -34,8 +24,9 @@ std::string Fmt(double v) {
 // a loaded file can hold one, and this is where it is caught.
 // `where` is a callable giving the message prefix, so messages cost nothing unless needed.
 template <typename E, typename W>
-Status CheckEnum(const W& where, const char* field, E value, int max) {
+Status CheckEnum(const W& where, const char* field, E value, E max_value) {
   const int v = static_cast<int>(value);
+  const int max = static_cast<int>(max_value);
   if (v > max) {
     return Invalid(where() + ": " + field + " " + std::to_string(v) + " is out of range (0.." +
                    std::to_string(max) + ")");
@@ -49,9 +40,9 @@ Status CheckPhones(const PhoneSet& phones) {
   for (PhoneId p = 0; p < phones.size(); ++p) {
     const PhoneFeatures& f = phones.phone(p).features;
     const auto where = [&] { return "phone " + std::to_string(p) + " " + Quoted(phones.name(p)); };
-    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "kind", f.kind, kMaxKind));
-    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "height", f.height, kMaxHeight));
-    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "backness", f.backness, kMaxBackness));
+    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "kind", f.kind, kMaxPhoneKind));
+    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "height", f.height, kMaxVowelHeight));
+    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "backness", f.backness, kMaxVowelBackness));
     LIPCART_RETURN_IF_ERROR(CheckEnum(where, "place", f.place, kMaxPlace));
     LIPCART_RETURN_IF_ERROR(CheckEnum(where, "manner", f.manner, kMaxManner));
   }
@@ -75,7 +66,7 @@ Status CheckQuestions(const QuestionSet& questions, int num_phones) {
   for (size_t i = 0; i < questions.size(); ++i) {
     const Question& q = questions[i];
     const auto where = [&] { return "question " + std::to_string(i) + " " + Quoted(q.name); };
-    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "side", q.side, kMaxSide));
+    LIPCART_RETURN_IF_ERROR(CheckEnum(where, "side", q.side, kMaxContextSide));
     if (q.members.size() != static_cast<size_t>(num_phones)) {
       return Invalid(where() + ": has " + std::to_string(q.members.size()) +
                      " members, expected one per phone (" + std::to_string(num_phones) + ")");
@@ -251,7 +242,7 @@ Status Model::Validate() const {
   LIPCART_RETURN_IF_ERROR(CheckEnum([] { return std::string("training options"); }, "event_rule",
                                     training.event_rule, kMaxEventRule));
   LIPCART_RETURN_IF_ERROR(CheckEnum([] { return std::string("training options"); },
-                                    "tree criterion", training.tree.criterion, kMaxCriterion));
+                                    "tree criterion", training.tree.criterion, kMaxSplitCriterion));
   return Status::Ok();
 }
 

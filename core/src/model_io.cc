@@ -28,17 +28,6 @@ constexpr uint32_t kMaxTrees = 100'000;
 constexpr uint32_t kMaxNodes = 10'000'000;
 constexpr uint64_t kMaxFileBytes = uint64_t{1} << 30;
 
-// Largest valid value of each stored enum (Model::Validate has the same list, for models built
-// in memory). Update both when an enumerator is added.
-constexpr PhoneKind kMaxKind = PhoneKind::kConsonant;
-constexpr VowelHeight kMaxHeight = VowelHeight::kLow;
-constexpr VowelBackness kMaxBackness = VowelBackness::kBack;
-constexpr Place kMaxPlace = Place::kLabiovelar;
-constexpr Manner kMaxManner = Manner::kFlap;
-constexpr ContextSide kMaxSide = ContextSide::kRight;
-constexpr EventRule kMaxEventRule = EventRule::kNearestCentre;
-constexpr SplitCriterion kMaxCriterion = SplitCriterion::kWeighted;
-
 constexpr size_t kHeaderBytes = sizeof(kModelMagic) + 4;
 constexpr size_t kSectionHeaderBytes = 4 + 8;
 constexpr size_t kTrailerBytes = kSectionHeaderBytes + 8;
@@ -133,9 +122,9 @@ Status ReadPhones(FieldReader& r, Model* m) {
     r.set_context("phone " + Num(i));
     LIPCART_RETURN_IF_ERROR(r.String("name", &p.name));
     r.set_context(Named("phone", i, p.name));
-    LIPCART_RETURN_IF_ERROR(r.Enum("kind", kMaxKind, &f.kind));
-    LIPCART_RETURN_IF_ERROR(r.Enum("height", kMaxHeight, &f.height));
-    LIPCART_RETURN_IF_ERROR(r.Enum("backness", kMaxBackness, &f.backness));
+    LIPCART_RETURN_IF_ERROR(r.Enum("kind", kMaxPhoneKind, &f.kind));
+    LIPCART_RETURN_IF_ERROR(r.Enum("height", kMaxVowelHeight, &f.height));
+    LIPCART_RETURN_IF_ERROR(r.Enum("backness", kMaxVowelBackness, &f.backness));
     LIPCART_RETURN_IF_ERROR(r.Bool("rounded", &f.rounded));
     LIPCART_RETURN_IF_ERROR(r.Bool("diphthong", &f.diphthong));
     LIPCART_RETURN_IF_ERROR(r.Bool("rhotic", &f.rhotic));
@@ -174,7 +163,7 @@ Status ReadQuestions(FieldReader& r, Model* m) {
     r.set_context("question " + Num(i));
     LIPCART_RETURN_IF_ERROR(r.String("name", &q.name));
     r.set_context(Named("question", i, q.name));
-    LIPCART_RETURN_IF_ERROR(r.Enum("side", kMaxSide, &q.side));
+    LIPCART_RETURN_IF_ERROR(r.Enum("side", kMaxContextSide, &q.side));
     uint32_t bits = 0;
     LIPCART_RETURN_IF_ERROR(r.Count("member count", kMaxPhones, 0, &bits));
     std::string_view bitmap;
@@ -319,7 +308,7 @@ Status ReadTraining(FieldReader& r, Model* m) {
   LIPCART_RETURN_IF_ERROR(r.F64("min_event_excursion_mm", &o.min_event_excursion_mm));
   LIPCART_RETURN_IF_ERROR(r.Enum("event_rule", kMaxEventRule, &o.event_rule));
   LIPCART_RETURN_IF_ERROR(r.Int("tree.min_leaf", &o.tree.min_leaf));
-  LIPCART_RETURN_IF_ERROR(r.Enum("tree.criterion", kMaxCriterion, &o.tree.criterion));
+  LIPCART_RETURN_IF_ERROR(r.Enum("tree.criterion", kMaxSplitCriterion, &o.tree.criterion));
   LIPCART_RETURN_IF_ERROR(r.F64("tree.min_relative_gain", &o.tree.min_relative_gain));
   LIPCART_RETURN_IF_ERROR(r.Bool("tree.remove_used_questions", &o.tree.remove_used_questions));
   LIPCART_RETURN_IF_ERROR(r.Int("tree.max_depth", &o.tree.max_depth));

@@ -26,7 +26,6 @@ double MeanDistance(const Eigen::MatrixXd& all, const std::vector<int>& idx,
 struct Split {
   int question = -1;
   double score = std::numeric_limits<double>::infinity();  // summed child impurity
-  double yes_impurity = 0, no_impurity = 0;
 };
 
 class TreeGrower {
@@ -144,7 +143,7 @@ class TreeGrower {
       const double imp_yes = d_yes / n_yes, imp_no = d_no / n_no;
       const double score =
           options_.criterion == SplitCriterion::kSumOfMeans ? imp_yes + imp_no : (d_yes + d_no) / n;
-      if (score < best.score) best = {static_cast<int>(q), score, imp_yes, imp_no};
+      if (score < best.score) best = {static_cast<int>(q), score};
     }
     if (best.question < 0) return best;
     const double needed = parent_impurity * (1.0 - options_.min_relative_gain);

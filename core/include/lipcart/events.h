@@ -24,6 +24,7 @@ enum class EventRule : uint8_t {
   kMostProminent = 0,  // the event with the largest prominence inside the phone
   kNearestCentre = 1,  // the event closest to the phone's centre
 };
+inline constexpr EventRule kMaxEventRule = EventRule::kNearestCentre;
 
 // The representative event frame for a phone spanning frames [first, last], chosen from
 // the extrema of both lip tracks; nullopt when none lies inside.

@@ -42,6 +42,14 @@ enum class Manner : uint8_t {
   kFlap
 };
 
+// The last enumerator of each feature, for range checks of stored models. Keep these next
+// to the enums: adding an enumerator means moving its kMax.
+inline constexpr PhoneKind kMaxPhoneKind = PhoneKind::kConsonant;
+inline constexpr VowelHeight kMaxVowelHeight = VowelHeight::kLow;
+inline constexpr VowelBackness kMaxVowelBackness = VowelBackness::kBack;
+inline constexpr Place kMaxPlace = Place::kLabiovelar;
+inline constexpr Manner kMaxManner = Manner::kFlap;
+
 struct PhoneFeatures {
   PhoneKind kind = PhoneKind::kConsonant;
   VowelHeight height = VowelHeight::kNone;

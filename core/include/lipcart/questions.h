@@ -13,6 +13,7 @@
 namespace lipcart {
 
 enum class ContextSide : uint8_t { kLeft = 0, kRight = 1 };
+inline constexpr ContextSide kMaxContextSide = ContextSide::kRight;
 
 struct Question {
   std::string name;

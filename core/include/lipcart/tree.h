@@ -47,6 +47,7 @@ enum class SplitCriterion : uint8_t {
   // the total distance to the centroids falls. Grows deep trees as in the paper's figures.
   kWeighted = 1,
 };
+inline constexpr SplitCriterion kMaxSplitCriterion = SplitCriterion::kWeighted;
 
 struct TreeOptions {
   int min_leaf = 5;  // no child may have fewer targets
