@@ -97,27 +97,28 @@ Status SynthesisStream::Push(std::string_view label, Ticks start, Ticks end) {
 }
 
 Status SynthesisStream::Push(const TimedPhone& phone) {
-  const std::string where = "phone " + std::to_string(phones_pushed_);
-  if (finished_) return FailedPreconditionError(where + ": pushed after Finish");
+  // Messages are built only on the error paths: Push runs once per phone of every stream.
+  const auto where = [&] { return "phone " + std::to_string(phones_pushed_); };
+  if (finished_) return FailedPreconditionError(where() + ": pushed after Finish");
   const Model& model = synth_->model();
   if (phone.phone < 0 || phone.phone >= model.phones.size()) {
-    return InvalidArgumentError(where + ": phone id " + std::to_string(phone.phone) +
+    return InvalidArgumentError(where() + ": phone id " + std::to_string(phone.phone) +
                                 " is outside the phone set (0.." +
                                 std::to_string(model.phones.size() - 1) + ")");
   }
-  const std::string name = where + " ('" + model.phones.name(phone.phone) + "')";
-  if (phone.start < 0) return InvalidArgumentError(name + ": negative start time");
+  const auto name = [&] { return where() + " ('" + model.phones.name(phone.phone) + "')"; };
+  if (phone.start < 0) return InvalidArgumentError(name() + ": negative start time");
   if (phone.end > kMaxPhoneTime) {
-    return InvalidArgumentError(name + ": end " + Seconds(phone.end) + " exceeds the limit of " +
+    return InvalidArgumentError(name() + ": end " + Seconds(phone.end) + " exceeds the limit of " +
                                 Seconds(kMaxPhoneTime));
   }
   if (phone.end <= phone.start) {
-    return InvalidArgumentError(name + ": end " + Seconds(phone.end) + " is not after start " +
+    return InvalidArgumentError(name() + ": end " + Seconds(phone.end) + " is not after start " +
                                 Seconds(phone.start));
   }
   if (phones_pushed_ > 0 && phone.start != last_end_) {
     const char* what = phone.start < last_end_ ? "overlaps or is before" : "leaves a gap after";
-    return InvalidArgumentError(name + ": start " + Seconds(phone.start) + " " + what +
+    return InvalidArgumentError(name() + ": start " + Seconds(phone.start) + " " + what +
                                 " the previous phone's end " + Seconds(last_end_) +
                                 " (phones must be sorted and contiguous)");
   }
