@@ -113,22 +113,35 @@ OracleKnots OracleTargets(const Utterance& utterance, TargetSource source, int u
 }
 
 Eigen::MatrixXd ResynthesizeKnots(const OracleKnots& knots, int frames, FrameRate rate,
-                                  Interpolation mode, bool flat_at_events) {
+                                  Interpolation mode, EventTangent tangent,
+                                  const std::vector<int>& lip_coordinates) {
   const auto dims = static_cast<size_t>(knots.offset.size());
   Eigen::MatrixXd out(frames, static_cast<Eigen::Index>(dims));
   if (knots.times.empty()) {
     out.rowwise() = knots.offset.transpose();
     return out;
   }
-  std::vector<float> frame(dims);
-  size_t hint = 0;
+  // Each coordinate's spline is independent of the others, so "zero tangent in the lips'
+  // coordinates only" is the flat-knot spline in those columns and the plain one elsewhere.
+  const bool any_flat = mode == Interpolation::kCatmullRom && tangent != EventTangent::kCatmullRom;
+  std::vector<uint8_t> level_column(dims, tangent == EventTangent::kZero ? 1 : 0);
+  if (tangent == EventTangent::kLipsLevel) {
+    for (int c : lip_coordinates) level_column.at(static_cast<size_t>(c)) = 1;
+  }
+  std::vector<float> plain(dims), flat(dims);
+  size_t hint = 0, flat_hint = 0;
   for (int f = 0; f < frames; ++f) {
-    hint = EvaluateSpline(knots.times.data(), knots.values.data(),
-                          flat_at_events ? knots.at_event.data() : nullptr, knots.times.size(),
-                          dims, rate.FrameSeconds(f), mode, frame.data(), hint);
+    const double t = rate.FrameSeconds(f);
+    hint = EvaluateSpline(knots.times.data(), knots.values.data(), nullptr, knots.times.size(),
+                          dims, t, mode, plain.data(), hint);
+    if (any_flat) {
+      flat_hint = EvaluateSpline(knots.times.data(), knots.values.data(), knots.at_event.data(),
+                                 knots.times.size(), dims, t, mode, flat.data(), flat_hint);
+    }
     for (size_t d = 0; d < dims; ++d) {
+      const float v = any_flat && level_column[d] ? flat[d] : plain[d];
       out(f, static_cast<Eigen::Index>(d)) =
-          static_cast<double>(frame[d]) + knots.offset(static_cast<Eigen::Index>(d));
+          static_cast<double>(v) + knots.offset(static_cast<Eigen::Index>(d));
     }
   }
   return out;
@@ -148,7 +161,7 @@ Result<OracleReport> RunOracle(const std::vector<Utterance>& utterances, const P
     const char* short_label;
     TargetSource source;
     Interpolation mode;
-    bool flat = false;
+    EventTangent tangent = EventTangent::kCatmullRom;
   };
   constexpr auto kCr = Interpolation::kCatmullRom;
   constexpr auto kLin = Interpolation::kLinear;
@@ -161,13 +174,18 @@ Result<OracleReport> RunOracle(const std::vector<Utterance>& utterances, const P
       {"phone_centre_linear", "centre lin", TargetSource::kPhoneCentre, kLin},
       {"lip_events_catmull_rom", "lips CR", TargetSource::kLipEvents, kCr},
       {"lip_events_linear", "lips lin", TargetSource::kLipEvents, kLin},
-      {"lip_events_catmull_rom_flat", "lips CR flat", TargetSource::kLipEvents, kCr, true},
+      {"lip_events_catmull_rom_lips_level", "lips CR level", TargetSource::kLipEvents, kCr,
+       EventTangent::kLipsLevel},
+      {"lip_events_catmull_rom_flat", "lips CR flat", TargetSource::kLipEvents, kCr,
+       EventTangent::kZero},
   };
   for (const Spec& s : specs) {
+    const char* tangent = s.tangent == EventTangent::kLipsLevel ? ", lips level at events"
+                          : s.tangent == EventTangent::kZero    ? ", flat at events"
+                                                                : "";
     const std::string label = std::string(TargetSourceName(s.source)) +
-                              (s.mode == kLin ? " + linear" : " + Catmull-Rom") +
-                              (s.flat ? ", flat at events" : "");
-    report.variants.push_back({s.key, label, s.short_label, s.source, s.mode, s.flat, {}, 0, 0});
+                              (s.mode == kLin ? " + linear" : " + Catmull-Rom") + tangent;
+    report.variants.push_back({s.key, label, s.short_label, s.source, s.mode, s.tangent, {}, 0, 0});
   }
   for (const Utterance& u : utterances) {
     const auto& names = u.track.marker_names;
@@ -177,6 +195,8 @@ Result<OracleReport> RunOracle(const std::vector<Utterance>& utterances, const P
     LIPCART_ASSIGN_OR_RETURN(const auto lower,
                              FindMarkers(names, {options.lower_lip}, source + " (--lower-lip)"));
     const int lips[2] = {upper[0], lower[0]};
+    const std::vector<int> lip_coordinates = {3 * lips[0] + options.vertical_axis,
+                                              3 * lips[1] + options.vertical_axis};
     FrameLayout layout;
     layout.upper_lip = lips[0];
     layout.lower_lip = lips[1];
@@ -202,8 +222,8 @@ Result<OracleReport> RunOracle(const std::vector<Utterance>& utterances, const P
           OracleTargets(u, v.source, lips[0], lips[1], options.frame_rate, options);
       v.knots += static_cast<int64_t>(knots.times.size());
       v.from_event += knots.from_event;
-      const Eigen::MatrixXd predicted =
-          ResynthesizeKnots(knots, rows, options.frame_rate, v.interpolation, v.flat_at_events);
+      const Eigen::MatrixXd predicted = ResynthesizeKnots(
+          knots, rows, options.frame_rate, v.interpolation, v.event_tangent, lip_coordinates);
       LIPCART_RETURN_IF_ERROR(
           v.metrics.Add(u.id, real, predicted, layout, u.phones, phones, options.frame_rate));
     }

@@ -98,6 +98,42 @@ TEST(Oracle, ReproducesATrackTheSplineBuiltFromKnotsAtPhoneEvents) {
   EXPECT_GT(Variant(*report, "phone_centre_catmull_rom").metrics.all.Rmse(), 0.05);
 }
 
+TEST(Oracle, LipsLevelAtEventsStopsOvershootInTheLipsAndLeavesTheOtherCoordinatesCatmullRom) {
+  // Three markers (9 coordinates); y (1, 4) are the lips. The event knots 1 (a maximum) and
+  // 2 (a minimum) have unequal neighbours, so plain Catmull-Rom overshoots both.
+  OracleKnots k;
+  k.offset = Eigen::VectorXd::Zero(9);
+  k.times = {0.10, 0.30, 0.45, 0.70};
+  k.at_event = {0, 1, 1, 0};
+  const float lip[4] = {0, 10, 6, 14};
+  for (int i = 0; i < 4; ++i) {
+    for (int d = 0; d < 9; ++d) {
+      const bool is_lip = d == 1 || d == 4;
+      k.values.push_back(is_lip ? lip[i] * (d == 4 ? -1.0f : 1.0f) : static_cast<float>(i * d % 5));
+    }
+  }
+  const int frames = 80;
+  const Eigen::MatrixXd plain = ResynthesizeKnots(k, frames, k100Hz, Interpolation::kCatmullRom);
+  const Eigen::MatrixXd level = ResynthesizeKnots(k, frames, k100Hz, Interpolation::kCatmullRom,
+                                                  EventTangent::kLipsLevel, {1, 4});
+  // Between the two events (frames 30..45) the level curve stays inside [6, 10]; plain leaves it.
+  const auto between = [](const Eigen::MatrixXd& m, int c) { return m.col(c).segment(30, 16); };
+  EXPECT_GT(between(plain, 1).maxCoeff(), 10.05);
+  EXPECT_LT(between(plain, 1).minCoeff(), 5.99);
+  EXPECT_LE(between(level, 1).maxCoeff(), 10.0 + 1e-5);
+  EXPECT_GE(between(level, 1).minCoeff(), 6.0 - 1e-5);
+  EXPECT_GE(between(level, 4).minCoeff(), -10.0 - 1e-5);
+  // The event frames 30 and 45 are the level curve's extrema, as in the track they came from.
+  EXPECT_TRUE(level(29, 1) <= level(30, 1) && level(31, 1) <= level(30, 1));
+  EXPECT_TRUE(level(44, 1) >= level(45, 1) && level(46, 1) >= level(45, 1));
+  EXPECT_FALSE(plain(29, 1) <= plain(30, 1) && plain(31, 1) <= plain(30, 1));
+  for (int d : {0, 2, 3, 5, 6, 7, 8}) EXPECT_EQ(level.col(d), plain.col(d)) << "column " << d;
+  // Linear interpolation has no tangents to change.
+  EXPECT_EQ(ResynthesizeKnots(k, frames, k100Hz, Interpolation::kLinear, EventTangent::kLipsLevel,
+                              {1, 4}),
+            ResynthesizeKnots(k, frames, k100Hz, Interpolation::kLinear));
+}
+
 TEST(Oracle, KnotsAreWholeFramesAtTheEventTimes) {
   const Utterance u = SplineUtterance(4, 5);
   const OracleKnots k = OracleTargets(u, TargetSource::kLipEvents, 0, 1, k100Hz, UlLl());
@@ -205,9 +241,16 @@ TEST(Oracle, OnTheRealEmaSamplesLipEventTargetsReproduceTheApertureWithCorrelati
   RecordProperty("aperture_r_linear", std::to_string(lin.PooledApertureCorrelation()));
   EXPECT_GE(cr.PooledApertureCorrelation(), 0.9);
   EXPECT_GE(cr.MeanApertureCorrelation(), 0.9);
-  // Over all markers the spline beats straight lines; on the aperture alone it does not
-  // (docs/evaluation.md: overshoot at extremum knots), so that is not asserted.
+  // Over all markers the spline beats straight lines. On the aperture plain Catmull-Rom
+  // overshoots the extremum knots (docs/evaluation.md); with the lips level at their events
+  // it beats straight lines on the aperture too, and still over all markers.
   EXPECT_LT(cr.all.Rmse(), lin.all.Rmse());
+  const TrackMetrics& level = Variant(*report, "lip_events_catmull_rom_lips_level").metrics;
+  EXPECT_GE(level.PooledApertureCorrelation(), 0.9);
+  EXPECT_LT(level.aperture.Rmse(), lin.aperture.Rmse());
+  EXPECT_GT(level.PooledApertureCorrelation(), lin.PooledApertureCorrelation());
+  EXPECT_LT(level.all.Rmse(), lin.all.Rmse());
+  EXPECT_LE(level.all.Rmse(), cr.all.Rmse());
 }
 
 }  // namespace

@@ -57,11 +57,21 @@ struct OracleKnots {
 OracleKnots OracleTargets(const Utterance& utterance, TargetSource source, int upper_lip,
                           int lower_lip, FrameRate rate, const OracleOptions& options);
 
+// The tangent a Catmull-Rom spline gives an event knot. An event is an extremum of a lip
+// centre's vertical track, so there the lips' vertical velocity is zero; a Catmull-Rom tangent
+// (the chord between the neighbours) is not, and the curve overshoots the extremum.
+enum class EventTangent : uint8_t {
+  kCatmullRom,  // the chord slope, as at every other knot
+  kLipsLevel,   // zero in the two lips' vertical coordinates, Catmull-Rom in the rest
+  kZero,        // zero in every coordinate: a diagnostic, since the jaw and tongue still move
+};
+
 // Frames 0..frames-1 of the spline through the knots (EvaluateSpline, as synthesis uses).
-// `flat_at_events` gives event knots a zero tangent (the spline's `flat` flag): a diagnostic
-// that tells overshoot at extrema apart from other spline error.
+// `lip_coordinates` are the value columns kLipsLevel keeps level (3 x marker + vertical axis).
 Eigen::MatrixXd ResynthesizeKnots(const OracleKnots& knots, int frames, FrameRate rate,
-                                  Interpolation mode, bool flat_at_events = false);
+                                  Interpolation mode,
+                                  EventTangent tangent = EventTangent::kCatmullRom,
+                                  const std::vector<int>& lip_coordinates = {});
 
 // (a): one row per requested dimension.
 struct KltRow {
@@ -82,7 +92,7 @@ struct OracleVariant {
   std::string key, label, short_label;
   TargetSource source;
   Interpolation interpolation;
-  bool flat_at_events = false;
+  EventTangent event_tangent = EventTangent::kCatmullRom;
   TrackMetrics metrics;
   int64_t knots = 0, from_event = 0;
 };
