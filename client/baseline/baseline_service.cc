@@ -110,10 +110,10 @@ class AnimateWriter final : public grpc::ServerWriteReactor<FrameChunk> {
     FillChunk(shape_, next_, total_, &chunk_);
     next_ += chunk_.frame_count();
     if (!paced_) return StartWrite(&chunk_);
-    // A chunk may go once its last frame is due: frame n at n / rate after the start.
-    const int64_t last = next_ - 1;
-    const auto due =
-        start_ + std::chrono::nanoseconds(last * shape_.rate.den * 1'000'000'000 / shape_.rate.num);
+    // As in the server: a chunk goes when its first frame is due, frame n at n / rate.
+    const int64_t first = chunk_.first_frame();
+    const auto due = start_ + std::chrono::nanoseconds(first * shape_.rate.den * 1'000'000'000 /
+                                                       shape_.rate.num);
     if (due <= Clock::now()) return StartWrite(&chunk_);
     const auto wall = std::chrono::system_clock::now() + (due - Clock::now());
     alarm_.Set(wall, [this](bool fired) {

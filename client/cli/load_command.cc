@@ -46,6 +46,9 @@ void AddLoadCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--duration", o.duration_s, "Seconds of load")
       ->capture_default_str()
       ->check(CLI::Range(0.001, kMaxLoadDurationS));
+  cmd->add_option("--ramp", o.ramp_s, "Seconds over which the first calls start (0 = at once)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, kMaxLoadDurationS));
   cmd->add_flag("--paced", o.paced, "PACING_REALTIME calls; report per-frame lateness");
   cmd->add_option("--phones", args->phones, "Utterance (.lab/.TextGrid; default: built-in)");
   cmd->add_option("--model", o.model, "Model name (default: the server's default)");

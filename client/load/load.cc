@@ -6,11 +6,13 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "../src/convert.h"
 #include "lipcart/v1/lipcart.grpc.pb.h"
@@ -103,12 +105,28 @@ class Runner {
   LoadReport Run() {
     start_ = Clock::now();
     end_ = start_ + std::chrono::microseconds(static_cast<int64_t>(o_.duration_s * 1e6));
-    std::vector<LoadCall*> first;
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      for (int i = 0; i < o_.concurrency; ++i) first.push_back(NewCallLocked(i));
+    if (o_.ramp_s > 0) {
+      // This is the caller's thread, not a reaction, so it may sleep between starts.
+      const auto ramp = std::chrono::duration<double>(o_.ramp_s);
+      for (int i = 0; i < o_.concurrency; ++i) {
+        std::this_thread::sleep_until(
+            start_ + std::chrono::duration_cast<Clock::duration>(ramp * i / o_.concurrency));
+        LoadCall* call = nullptr;
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          if (Clock::now() >= end_) break;
+          call = NewCallLocked(i);
+        }
+        call->Start();
+      }
+    } else {
+      std::vector<LoadCall*> first;
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        for (int i = 0; i < o_.concurrency; ++i) first.push_back(NewCallLocked(i));
+      }
+      for (LoadCall* c : first) c->Start();
     }
-    for (LoadCall* c : first) c->Start();
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait_until(lock, end_, [&] { return active_.empty(); });
     stopping_ = true;
@@ -118,6 +136,7 @@ class Runner {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     report_.elapsed_s = elapsed;
     report_.concurrency = o_.concurrency;
+    report_.ramp_s = o_.ramp_s;
     report_.paced = o_.paced;
     report_.frames_per_s = elapsed > 0 ? static_cast<double>(report_.frames) / elapsed : 0;
     report_.mb_per_s = elapsed > 0 ? static_cast<double>(report_.bytes) / elapsed / 1e6 : 0;
@@ -203,7 +222,7 @@ void LoadCall::OnReadDone(bool ok) {
     const FrameRate& r = runner_->options().rate;
     for (uint32_t i = 0; i < chunk_.frame_count(); ++i) {
       const double due_ms = r.FrameSeconds(chunk_.first_frame() + i) * 1e3;
-      lateness_ms.push_back(since_start_ms - due_ms);
+      lateness_ms.push_back(std::max(0.0, since_start_ms - due_ms));
     }
   }
   StartRead(&chunk_);
@@ -225,6 +244,9 @@ Result<LoadReport> RunLoad(const LoadOptions& o) {
     return Status(Code::kInvalidArgument, "duration must be in (0, 3600] s");
   }
   if (!o.rate.valid()) return Status(Code::kInvalidArgument, "invalid rate");
+  if (!(o.ramp_s >= 0 && o.ramp_s <= o.duration_s)) {
+    return Status(Code::kInvalidArgument, "ramp must be in [0, duration] s");
+  }
   if (!o.allow_remote && !IsLoopbackAddress(o.server)) {
     return Status(Code::kPermissionDenied, "'" + o.server +
                                                "' is not a loopback address; pass "

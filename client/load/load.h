@@ -31,11 +31,16 @@ struct LoadOptions {
   size_t max_samples = 1'000'000;
   // Channels the calls are spread over (0 = one per 100 calls, at most 16).
   int channels = 0;
+  // Seconds over which the first `concurrency` calls are started, evenly spaced (0 = all at
+  // once). Independent clients do not start in lockstep; a ramp keeps the load tester from
+  // measuring its own synchronised bursts. Counted in the duration.
+  double ramp_s = 0;
 };
 
 struct LoadReport {
   double elapsed_s = 0;
   int concurrency = 0;
+  double ramp_s = 0;
   bool paced = false;
   int64_t calls_started = 0;
   int64_t calls_ok = 0;  // finished with OK (calls cut off at the end are not counted)
@@ -46,7 +51,7 @@ struct LoadReport {
   double mb_per_s = 0;  // 1e6 bytes per second
   // From the call's start to its first chunk, ms.
   double ttff_p50_ms = 0, ttff_p95_ms = 0, ttff_p99_ms = 0;
-  // Paced only: arrival - (call start + n / rate) per frame, ms.
+  // Paced only: max(0, arrival - (call start + n / rate)) per frame, ms; early frames are 0.
   double lateness_p50_ms = 0, lateness_p99_ms = 0;
   std::map<std::string, int64_t> errors;  // gRPC code name -> calls
 };

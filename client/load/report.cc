@@ -48,6 +48,7 @@ std::string FormatReportTable(const LoadReport& r) {
   };
   row("elapsed_s", "%.2f", r.elapsed_s);
   row("concurrency", "%.0f", r.concurrency);
+  row("ramp_s", "%.2f", r.ramp_s);
   row("paced", "%.0f", r.paced ? 1.0 : 0.0);
   row("calls_started", "%.0f", static_cast<double>(r.calls_started));
   row("calls_ok", "%.0f", static_cast<double>(r.calls_ok));
@@ -73,12 +74,13 @@ std::string FormatReportTable(const LoadReport& r) {
 std::string FormatReportJson(const LoadReport& r) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
-                "{\"elapsed_s\": %.3f, \"concurrency\": %d, \"paced\": %s, \"calls_started\": "
+                "{\"elapsed_s\": %.3f, \"concurrency\": %d, \"ramp_s\": %.3f, \"paced\": %s, "
+                "\"calls_started\": "
                 "%lld, \"calls_ok\": %lld, \"chunks\": %lld, \"frames\": %lld, \"bytes\": %lld, "
                 "\"frames_per_s\": %.1f, \"mb_per_s\": %.3f, \"ttff_p50_ms\": %.4f, "
                 "\"ttff_p95_ms\": %.4f, \"ttff_p99_ms\": %.4f, \"lateness_p50_ms\": %.4f, "
                 "\"lateness_p99_ms\": %.4f, \"errors\": {",
-                r.elapsed_s, r.concurrency, r.paced ? "true" : "false",
+                r.elapsed_s, r.concurrency, r.ramp_s, r.paced ? "true" : "false",
                 static_cast<long long>(r.calls_started), static_cast<long long>(r.calls_ok),
                 static_cast<long long>(r.chunks), static_cast<long long>(r.frames),
                 static_cast<long long>(r.bytes), r.frames_per_s, r.mb_per_s, r.ttff_p50_ms,

@@ -39,10 +39,12 @@ FramePump::Clock::duration FramePump::BuildChunk() {
     due_ = Clock::now();
     return Clock::duration::zero();
   }
-  // Frame n is due n / rate after the call started; a chunk goes when its last frame is due.
-  const int64_t last_frame = encoder_.chunk().first_frame() + frames - 1;
+  // Frame n is due n / rate after the call started. A chunk goes when its first frame is due:
+  // no frame then waits past its time, and the chunk's later frames are the renderer's
+  // look-ahead (at most frames_per_chunk - 1 frames early).
+  const int64_t first_frame = encoder_.chunk().first_frame();
   due_ = start_ + std::chrono::duration_cast<Clock::duration>(
-                      std::chrono::duration<double>(stream_->rate().FrameSeconds(last_frame)));
+                      std::chrono::duration<double>(stream_->rate().FrameSeconds(first_frame)));
   const auto now = Clock::now();
   return due_ > now ? due_ - now : Clock::duration::zero();
 }

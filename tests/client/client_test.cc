@@ -102,7 +102,7 @@ TEST_F(BaselineTest, ARealtimeCallIsPacedToTheWallClock) {
   const auto elapsed = std::chrono::steady_clock::now() - start;
   ASSERT_TRUE(frames.ok()) << frames.status().ToString();
   EXPECT_EQ(frames->num_frames(), 12);
-  EXPECT_GE(elapsed, std::chrono::milliseconds(150));  // frame 11 is due at 0.1835 s
+  EXPECT_GE(elapsed, std::chrono::milliseconds(150));  // chunk 2 starts at frame 10, 0.1668 s
 }
 
 TEST(ClientConnect, AClosedPortGivesUnavailableNotACrash) {

@@ -41,6 +41,36 @@ TEST_F(BaselineTest, PacedLoadReportsSmallLateness) {
   EXPECT_LT(report->lateness_p50_ms, 50.0);
 }
 
+TEST_F(BaselineTest, ARampStaggersTheFirstCallsSoTheLastCannotFinishInTime) {
+  // Paced 0.6 s calls (last frame due at 0.584 s) started at 0, 0.225, 0.45 and 0.675 s in a
+  // 1 s run: the last two cannot finish, nor can a restart; all 4 would finish together
+  // without the ramp.
+  LoadOptions options;
+  options.server = server_->address();
+  options.concurrency = 4;
+  options.duration_s = 1.0;
+  options.ramp_s = 0.9;
+  options.paced = true;
+  options.phones = {{"sil", 0, 6'000'000}};
+  auto report = RunLoad(options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_GE(report->calls_ok, 1);
+  EXPECT_LE(report->calls_ok, 3);
+  EXPECT_GE(report->calls_started, 4);
+  EXPECT_TRUE(report->errors.empty()) << FormatReportJson(*report);
+  EXPECT_EQ(report->ramp_s, 0.9);
+}
+
+TEST(RunLoad, ARampLongerThanTheRunIsRejected) {
+  LoadOptions options;
+  options.server = "127.0.0.1:1";
+  options.duration_s = 1.0;
+  options.ramp_s = 2.0;
+  EXPECT_EQ(RunLoad(options).status().code(), Code::kInvalidArgument);
+  options.ramp_s = -1.0;
+  EXPECT_EQ(RunLoad(options).status().code(), Code::kInvalidArgument);
+}
+
 TEST(RunLoad, ErrorsAreCountedByCode) {
   LoadOptions options;
   options.server = "127.0.0.1:1";  // nothing listens on port 1

@@ -183,13 +183,13 @@ TEST(AnimateStream, SendsFramesBeforeTheInputEnds) {
   EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
 }
 
-TEST(Animate, RealtimePacingSendsNoFrameBeforeItsTime) {
+TEST(Animate, RealtimePacingSendsEachChunkWhenItsFirstFrameIsDue) {
   auto t = StartTestServer();
   const Model& model = SmallSynthesizer()->model();
-  const auto phones = HelloWorld(model);  // 1.36 s
+  const auto phones = HelloWorld(model);  // 1.36 s, 82 frames: chunks at frames 0, 30, 60
   v1::AnimateRequest request;
   request.mutable_options()->set_pacing(v1::PACING_REALTIME);
-  request.mutable_options()->set_frames_per_chunk(10);
+  request.mutable_options()->set_frames_per_chunk(30);
   AddPhones(model, phones, request.mutable_phones());
   grpc::ClientContext context;
   const auto start = std::chrono::steady_clock::now();
@@ -199,8 +199,11 @@ TEST(Animate, RealtimePacingSendsNoFrameBeforeItsTime) {
   while (reader->Read(&chunk)) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int64_t last = chunk.first_frame() + chunk.frame_count() - 1;
-    EXPECT_GE(elapsed + 1e-3, model.frame_rate.FrameSeconds(last)) << "frame " << last;
+    const double first_due = model.frame_rate.FrameSeconds(chunk.first_frame());
+    EXPECT_GE(elapsed + 1e-3, first_due) << "chunk at frame " << chunk.first_frame();
+    // Holding a chunk until its last frame is due would be 0.48 s later; 0.3 s is slack
+    // for a loaded machine that still tells the two apart.
+    EXPECT_LT(elapsed, first_due + 0.3) << "chunk at frame " << chunk.first_frame();
     values.insert(values.end(), chunk.values().begin(), chunk.values().end());
   }
   ASSERT_TRUE(reader->Finish().ok());
