@@ -7,6 +7,7 @@
 #include <prometheus/registry.h>
 
 #include <exception>
+#include <vector>
 
 namespace lipcart::server {
 
@@ -64,6 +65,8 @@ Status Metrics::Expose(const std::string& address) {
   try {
     exposer_ = std::make_unique<prometheus::Exposer>(address);
     exposer_->RegisterCollectable(registry_);
+    const std::vector<int> ports = exposer_->GetListeningPorts();
+    port_ = ports.empty() ? 0 : ports.front();
   } catch (const std::exception& e) {
     return IoError("cannot serve metrics on " + address + ": " + e.what());
   }

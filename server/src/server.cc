@@ -97,7 +97,8 @@ Status Server::Start() {
                  (*synth)->model().frame_rate.num, (*synth)->model().frame_rate.den);
   }
   if (!options_.metrics_address.empty()) {
-    spdlog::info("metrics on http://{}/metrics", options_.metrics_address);
+    spdlog::info("metrics on http://{}/metrics (port {})", options_.metrics_address,
+                 metrics_.port());
   }
   return Status::Ok();
 }

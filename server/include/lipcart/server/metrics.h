@@ -25,8 +25,11 @@ class Metrics {
   Metrics();
   ~Metrics();
 
-  // Serves the metrics over HTTP at `address` (host:port). Fails if it cannot bind.
+  // Serves the metrics over HTTP at `address` (host:port; port 0 picks a free one). Fails if
+  // it cannot bind.
   Status Expose(const std::string& address);
+  // The bound port of the /metrics endpoint (the chosen one for port 0); 0 when not exposed.
+  int port() const { return port_; }
 
   void StreamStarted();
   void StreamEnded();
@@ -40,6 +43,7 @@ class Metrics {
  private:
   std::shared_ptr<prometheus::Registry> registry_;
   std::unique_ptr<prometheus::Exposer> exposer_;
+  int port_ = 0;
   prometheus::Gauge* active_ = nullptr;
   prometheus::Counter* total_ = nullptr;
   prometheus::Counter* frames_ = nullptr;

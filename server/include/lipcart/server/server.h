@@ -31,6 +31,8 @@ class Server {
 
   // The bound port (the chosen one when the address asked for port 0).
   int port() const { return port_; }
+  // The bound port of the /metrics endpoint (the chosen one for port 0); 0 without one.
+  int metrics_port() const { return metrics_.port(); }
   const ModelRegistry& registry() const { return registry_; }
   int active_streams() const { return context_.active_streams.load(); }
 
