@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libspdlog-dev libfmt-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler prometheus-cpp-dev
-  clang-format
+  clang-format openssl
   nginx python3-yaml
 )
 

@@ -74,6 +74,13 @@ void AddPhones(const Model& model, const std::vector<TimedPhone>& phones,
   }
 }
 
+std::vector<client::TimedPhone> ToClientPhones(const Model& model,
+                                               const std::vector<TimedPhone>& phones) {
+  std::vector<client::TimedPhone> out;
+  for (const auto& p : phones) out.push_back({model.phones.name(p.phone), p.start, p.end});
+  return out;
+}
+
 grpc::Status AnimateAll(v1::Animator::Stub* stub, const v1::AnimateRequest& request,
                         std::vector<v1::FrameChunk>* chunks) {
   grpc::ClientContext context;

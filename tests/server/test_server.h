@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "lipcart/client/client.h"
 #include "lipcart/server/server.h"
 #include "lipcart/synthesizer.h"
 #include "lipcart/v1/lipcart.grpc.pb.h"
@@ -28,6 +29,10 @@ TestServer StartTestServer(Options options = {});
 std::vector<TimedPhone> HelloWorld(const Model& model, int times = 1);
 void AddPhones(const Model& model, const std::vector<TimedPhone>& phones,
                google::protobuf::RepeatedPtrField<v1::Phone>* out);
+
+// The same phones for the client library, named by the model's phone set.
+std::vector<client::TimedPhone> ToClientPhones(const Model& model,
+                                               const std::vector<TimedPhone>& phones);
 
 // Runs Animate and collects the chunks; returns the final status.
 grpc::Status AnimateAll(v1::Animator::Stub* stub, const v1::AnimateRequest& request,
