@@ -64,7 +64,13 @@ int main(int argc, char** argv) {
       ->envname("LIPCART_SHUTDOWN_GRACE")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // app.exit prints the message; --help is a ParseError with code 0. Anything else is bad
+    // configuration, which exits 2 (CLI11's own codes are 100 and up).
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   std::signal(SIGTERM, OnSignal);
