@@ -6,3 +6,11 @@ target_link_libraries(lipcart_client_tests PRIVATE lipcart_client lipcart_client
                                            lipcart_baseline lipcart::proto GTest::gtest_main
                                            lipcart_warnings)
 gtest_discover_tests(lipcart_client_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+# The CLI end to end: lipcart-client animate against the real lipcart-server on the bundled
+# default model writes the same bytes as the offline `lipcart synth`.
+add_test(NAME ClientCli.AnimateWritesTheSameFilesAsLipcartSynth
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_matches_synth.sh
+                 $<TARGET_FILE:lipcart-server> $<TARGET_FILE:lipcart-client>
+                 $<TARGET_FILE:lipcart> ${PROJECT_SOURCE_DIR})
+set_tests_properties(ClientCli.AnimateWritesTheSameFilesAsLipcartSynth PROPERTIES TIMEOUT 120)

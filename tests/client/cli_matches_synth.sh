@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# `lipcart-client animate` against a real lipcart-server writes byte-for-byte the files that
+# `lipcart synth` writes offline, for .trc and .csv, over Animate and AnimateStream; with
+# --int16 every value is within the documented quantisation bound.
+# Usage: cli_matches_synth.sh LIPCART_SERVER LIPCART_CLIENT LIPCART SOURCE_DIR
+set -euo pipefail
+server_bin=$1 client_bin=$2 lipcart_bin=$3 src=$4
+model=$src/models/default/model.lcm
+phones=$src/models/samples/hello_world.lab
+work=$(mktemp -d /tmp/lipcart-cli-XXXXXX)
+server_pid=
+cleanup() {
+  if [ -n "$server_pid" ]; then
+    kill -KILL "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true
+  fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+# Running and not a zombie (kill -0 succeeds on an exited child that is not yet reaped).
+alive() { [ -e "/proc/$1/status" ] && ! grep -q '^State:[[:space:]]*Z' "/proc/$1/status"; }
+fail() {
+  echo "FAIL: $*" >&2
+  echo "--- server log:" >&2
+  cat "$work/server.log" >&2 || true
+  exit 1
+}
+
+"$server_bin" --listen 127.0.0.1:0 --model "$model" --log-level info >"$work/server.log" 2>&1 &
+server_pid=$!
+# The bound port is in the startup line "listening on 127.0.0.1:0 (port N, plaintext)";
+# poll for it, at most 10 s.
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's/.*listening on .* (port \([0-9][0-9]*\),.*/\1/p' "$work/server.log")
+  [ -n "$port" ] && break
+  alive "$server_pid" || fail "lipcart-server exited before listening"
+  sleep 0.1
+done
+[ -n "$port" ] || fail "no 'listening on' line within 10 s"
+addr=127.0.0.1:$port
+timeout 10 "$client_bin" health --server "$addr" >/dev/null || fail "health is not SERVING"
+
+# One file name in three directories: a .trc names its own file in its first line.
+mkdir -p "$work/synth" "$work/client" "$work/stream"
+for ext in trc csv; do
+  f=hello_world.$ext
+  "$lipcart_bin" synth --model "$model" --phones "$phones" --out "$work/synth/$f" >/dev/null
+  timeout 30 "$client_bin" animate --server "$addr" --phones "$phones" --out "$work/client/$f" \
+    >/dev/null || fail "animate .$ext failed"
+  timeout 30 "$client_bin" animate --server "$addr" --phones "$phones" --stream \
+    --out "$work/stream/$f" >/dev/null || fail "animate --stream .$ext failed"
+  cmp "$work/client/$f" "$work/synth/$f" || fail "animate .$ext differs from lipcart synth"
+  cmp "$work/stream/$f" "$work/synth/$f" || fail "animate --stream .$ext differs from lipcart synth"
+done
+
+# INT16: per chunk and column the error is at most (max - min) / 131070 of that chunk, which
+# is no more than the whole column's range / 131070; plus 4.8e-7 |v| for the float32 decode
+# and 1e-6 for the two 6-decimal CSV roundings.
+timeout 30 "$client_bin" animate --server "$addr" --phones "$phones" --int16 \
+  --out "$work/int16.csv" >/dev/null || fail "animate --int16 failed"
+awk -F, '
+  FNR == 1 { next }
+  NR == FNR {
+    rows = FNR; for (c = 2; c <= NF; ++c) {
+      x = $c + 0; v[FNR, c] = x
+      if (FNR == 2 || x < lo[c]) lo[c] = x
+      if (FNR == 2 || x > hi[c]) hi[c] = x
+    }
+    cols = NF; next
+  }
+  {
+    seen = FNR
+    if (NF != cols) { print "row " FNR ": " NF " columns, want " cols; bad = 1; exit }
+    for (c = 2; c <= NF; ++c) {
+      d = ($c + 0) - v[FNR, c]; if (d < 0) d = -d
+      a = v[FNR, c]; if (a < 0) a = -a
+      bound = (hi[c] - lo[c]) / 131070 + 4.8e-7 * a + 1e-6
+      if (d > bound) { print "row " FNR " column " c ": error " d " > bound " bound; bad = 1 }
+      if (d > worst) worst = d
+    }
+  }
+  END {
+    if (seen != rows) { print "int16 has " seen " rows, synth " rows; bad = 1 }
+    if (!bad) printf "int16: %d frames, largest error %.2g mm\n", rows - 1, worst
+    exit bad
+  }' "$work/synth/hello_world.csv" "$work/int16.csv" || fail "int16 values are outside the bound"
+
+# A clean shutdown: SIGTERM, then exit status 0 within 10 s.
+kill -TERM "$server_pid"
+for _ in $(seq 100); do
+  alive "$server_pid" || break
+  sleep 0.1
+done
+if alive "$server_pid"; then fail "lipcart-server still running 10 s after SIGTERM"; fi
+status=0
+wait "$server_pid" || status=$?
+server_pid=
+[ "$status" -eq 0 ] || fail "lipcart-server exited with status $status after SIGTERM"
+echo "PASS: lipcart-client animate output is byte-identical to lipcart synth"
