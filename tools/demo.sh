@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job: offline synthesis of a sample sentence on the bundled default model.
+# The main job: start lipcart-server on the bundled default model, animate a sample sentence
+# with lipcart-client, and check the frames equal the offline `lipcart synth` output.
 # If models/default/model.lcm is missing (a trimmed checkout), a small model is trained
 # first from a freshly generated reference-speaker corpus.
 set -euo pipefail
@@ -7,6 +8,8 @@ cd "$(dirname "$0")/.."
 bash tools/build.sh
 build_dir=${BUILD_DIR:-build}
 lipcart="$build_dir/tools/lipcart/lipcart"
+server="$build_dir/server/lipcart-server"
+client="$build_dir/client/lipcart-client"
 out="$build_dir/demo"
 mkdir -p "$out"
 
@@ -19,8 +22,68 @@ if [ ! -f "$model" ]; then
     "$lipcart" train --corpus "$out/corpus" --out "$model" --name demo
   fi
 fi
+phones=models/samples/hello_world.lab
 
-"$lipcart" synth --model "$model" --phones models/samples/hello_world.lab --out "$out/hello_world.trc"
-"$lipcart" synth --model "$model" --phones models/samples/hello_world.lab --out "$out/hello_world.csv"
-"$lipcart" inspect "$model" --tree ow | head -n 12
+# The server, on a free loopback port (port 0); the trap stops it however the script ends.
+server_pid=
+stop_server() {
+  if [ -n "$server_pid" ]; then
+    kill -KILL "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true
+  fi
+}
+trap stop_server EXIT
+# Running and not a zombie (kill -0 succeeds on an exited child that is not yet reaped).
+alive() { [ -e "/proc/$1/status" ] && ! grep -q '^State:[[:space:]]*Z' "/proc/$1/status"; }
+die() {
+  echo "demo: $*" >&2
+  echo "--- $out/server.log:" >&2
+  cat "$out/server.log" >&2 || true
+  exit 1
+}
+
+"$server" --listen 127.0.0.1:0 --model "$model" >"$out/server.log" 2>&1 &
+server_pid=$!
+# It logs "listening on 127.0.0.1:0 (port N, plaintext)" once the port is open.
+port=
+for _ in $(seq 100); do
+  port=$(sed -n 's/.*listening on .* (port \([0-9][0-9]*\),.*/\1/p' "$out/server.log")
+  [ -n "$port" ] && break
+  alive "$server_pid" || die "lipcart-server exited before listening"
+  sleep 0.1
+done
+[ -n "$port" ] || die "lipcart-server did not report a port within 10 s"
+addr="127.0.0.1:$port"
+serving=
+for _ in $(seq 50); do
+  if "$client" health --server "$addr" >/dev/null 2>&1; then serving=1 && break; fi
+  sleep 0.1
+done
+[ -n "$serving" ] || die "lipcart-server on $addr is not SERVING after 5 s"
+echo "demo: lipcart-server is SERVING on $addr"
+
+"$client" info --server "$addr"
+# The offline files go to their own directory under the same name: a .trc names its file.
+mkdir -p "$out/offline"
+for ext in trc csv; do
+  "$client" animate --server "$addr" --phones "$phones" --out "$out/hello_world.$ext"
+  "$lipcart" synth --model "$model" --phones "$phones" --out "$out/offline/hello_world.$ext" \
+    >/dev/null
+  cmp "$out/hello_world.$ext" "$out/offline/hello_world.$ext" ||
+    die "the server's .$ext differs from lipcart synth's"
+done
+echo "demo: the server's frames are byte-identical to offline lipcart synth"
+
+# A graceful stop: SIGTERM, then exit status 0 within 15 s (the drain grace is 10 s).
+kill -TERM "$server_pid"
+for _ in $(seq 150); do
+  alive "$server_pid" || break
+  sleep 0.1
+done
+if alive "$server_pid"; then die "lipcart-server still running 15 s after SIGTERM"; fi
+status=0
+wait "$server_pid" || status=$?
+server_pid=
+[ "$status" -eq 0 ] || die "lipcart-server exited with status $status after SIGTERM"
+echo "demo: lipcart-server stopped cleanly (exit 0)"
 echo "demo: frames for 'hello world' are in $out/hello_world.trc and $out/hello_world.csv"
