@@ -1,5 +1,6 @@
 // lipcart-server: binds flags and environment variables to server::Options, starts the
 // server, and drains it on SIGTERM/SIGINT. All behaviour lives in lipcart_server.
+#include <absl/synchronization/mutex.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,9 @@ extern "C" void OnSignal(int) { g_stop = 1; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Debian's abseil keeps mutex deadlock detection on, which records every lock gRPC takes in
+  // a global graph (a few % of CPU under load); it is a debugging aid, so turn it off.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   lipcart::server::Options o;
   CLI::App app{"lipcart-server: the lipcart.v1.Animator gRPC service"};
   app.add_option("--listen", o.listen_address, "host:port to listen on (port 0 = any free)")

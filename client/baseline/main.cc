@@ -1,5 +1,7 @@
 // lipcart-baseline-server: the bare-gRPC baseline (see baseline_service.h). main only binds
 // flags to options; SIGINT/SIGTERM only set a flag that the main thread polls.
+#include <absl/synchronization/mutex.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -14,6 +16,9 @@ void OnSignal(int) { g_stop = true; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Debian's abseil keeps mutex deadlock detection on, which records every lock gRPC takes in
+  // a global graph (a few % of CPU under load); it is a debugging aid, so turn it off.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   lipcart::client::BaselineServerOptions options;
   options.listen = "127.0.0.1:50052";
   CLI::App app{"Bare-gRPC lipcart.v1 Animator baseline: same chunks, no synthesis"};

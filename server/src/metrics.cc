@@ -49,7 +49,7 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                       .Add({}, latency);
   lateness_ = &BuildHistogram()
                    .Name("lipcart_frame_lateness_seconds")
-                   .Help("REALTIME: write time minus the due time of the chunk's last frame")
+                   .Help("REALTIME: write time minus the due time of the chunk's first frame")
                    .Register(*registry_)
                    .Add({}, latency);
   finished_ = &BuildCounter()
