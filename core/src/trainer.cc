@@ -187,8 +187,9 @@ Result<Model> Train(const Corpus& corpus, const PhoneSet& phones, const Question
   for (PhoneId p = 0; p < phones.size(); ++p) {
     if (model.tree_for_phone[static_cast<size_t>(p)] >= 0) continue;
     for (const auto& [name, member] : BackoffChain(phones.phone(p).features)) {
-      const auto existing =
-          std::find_if(jobs.begin(), jobs.end(), [&](const TreeJob& j) { return j.name == name; });
+      // Init-capture: clang 14 (the fuzz build) cannot capture a structured binding.
+      const auto existing = std::find_if(jobs.begin(), jobs.end(),
+                                         [&n = name](const TreeJob& j) { return j.name == n; });
       if (existing != jobs.end()) {
         model.tree_for_phone[static_cast<size_t>(p)] =
             static_cast<int32_t>(existing - jobs.begin());
