@@ -12,6 +12,18 @@ endif()
 option(LIPCART_BUILD_TESTS "Build the unit and integration tests" ON)
 option(LIPCART_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(LIPCART_BUILD_SERVICE "Build the gRPC server and client" ON)
+# Sanitizers for every target (tools/test-sanitizers.sh): "address,undefined" or "thread".
+set(LIPCART_SANITIZE "" CACHE STRING "Sanitizers for all targets: address,undefined | thread")
+option(LIPCART_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; tools/fuzz.sh)" OFF)
+if(LIPCART_FUZZ)
+  # Coverage for libFuzzer plus ASan+UBSan in every library; tests/fuzz links the driver.
+  set(LIPCART_SANITIZE "fuzzer-no-link,address,undefined")
+endif()
+if(LIPCART_SANITIZE)
+  add_compile_options(-fsanitize=${LIPCART_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${LIPCART_SANITIZE})
+endif()
 
 # Warnings are applied per target through this interface library.
 add_library(lipcart_warnings INTERFACE)
@@ -34,4 +46,7 @@ add_subdirectory(deploy)
 if(LIPCART_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LIPCART_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
