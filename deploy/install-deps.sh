@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler prometheus-cpp-dev
   clang-format openssl
+  clang-14 libclang-rt-14-dev
   nginx python3-yaml
 )
 
