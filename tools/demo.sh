@@ -25,16 +25,15 @@ fi
 phones=models/samples/hello_world.lab
 
 # The server, on a free loopback port (port 0); the trap stops it however the script ends.
-server_pid=
+source tools/lib/server.sh
+LIPCART_PID=
 stop_server() {
-  if [ -n "$server_pid" ]; then
-    kill -KILL "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
+  if [ -n "$LIPCART_PID" ]; then
+    kill -KILL "$LIPCART_PID" 2>/dev/null || true
+    wait "$LIPCART_PID" 2>/dev/null || true
   fi
 }
 trap stop_server EXIT
-# Running and not a zombie (kill -0 succeeds on an exited child that is not yet reaped).
-alive() { [ -e "/proc/$1/status" ] && ! grep -q '^State:[[:space:]]*Z' "/proc/$1/status"; }
 die() {
   echo "demo: $*" >&2
   echo "--- $out/server.log:" >&2
@@ -42,24 +41,9 @@ die() {
   exit 1
 }
 
-"$server" --listen 127.0.0.1:0 --model "$model" >"$out/server.log" 2>&1 &
-server_pid=$!
-# It logs "listening on 127.0.0.1:0 (port N, plaintext)" once the port is open.
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's/.*listening on .* (port \([0-9][0-9]*\),.*/\1/p' "$out/server.log")
-  [ -n "$port" ] && break
-  alive "$server_pid" || die "lipcart-server exited before listening"
-  sleep 0.1
-done
-[ -n "$port" ] || die "lipcart-server did not report a port within 10 s"
-addr="127.0.0.1:$port"
-serving=
-for _ in $(seq 50); do
-  if "$client" health --server "$addr" >/dev/null 2>&1; then serving=1 && break; fi
-  sleep 0.1
-done
-[ -n "$serving" ] || die "lipcart-server on $addr is not SERVING after 5 s"
+lipcart_start "$out/server.log" "$server" --model "$model" || die "lipcart-server did not start"
+addr="127.0.0.1:$LIPCART_PORT"
+lipcart_wait_serving "$client" "$addr" || die "lipcart-server on $addr is not SERVING after 5 s"
 echo "demo: lipcart-server is SERVING on $addr"
 
 "$client" info --server "$addr"
@@ -75,15 +59,9 @@ done
 echo "demo: the server's frames are byte-identical to offline lipcart synth"
 
 # A graceful stop: SIGTERM, then exit status 0 within 15 s (the drain grace is 10 s).
-kill -TERM "$server_pid"
-for _ in $(seq 150); do
-  alive "$server_pid" || break
-  sleep 0.1
-done
-if alive "$server_pid"; then die "lipcart-server still running 15 s after SIGTERM"; fi
 status=0
-wait "$server_pid" || status=$?
-server_pid=
-[ "$status" -eq 0 ] || die "lipcart-server exited with status $status after SIGTERM"
+lipcart_stop "$LIPCART_PID" 15 || status=$?
+LIPCART_PID=
+[ "$status" -eq 0 ] || die "lipcart-server exited with status $status after SIGTERM (124: still running after 15 s)"
 echo "demo: lipcart-server stopped cleanly (exit 0)"
 echo "demo: frames for 'hello world' are in $out/hello_world.trc and $out/hello_world.csv"

@@ -8,17 +8,16 @@ server_bin=$1 client_bin=$2 lipcart_bin=$3 src=$4
 model=$src/models/default/model.lcm
 phones=$src/models/samples/hello_world.lab
 work=$(mktemp -d /tmp/lipcart-cli-XXXXXX)
-server_pid=
+source "$src/tools/lib/server.sh"
+LIPCART_PID=
 cleanup() {
-  if [ -n "$server_pid" ]; then
-    kill -KILL "$server_pid" 2>/dev/null || true
-    wait "$server_pid" 2>/dev/null || true
+  if [ -n "$LIPCART_PID" ]; then
+    kill -KILL "$LIPCART_PID" 2>/dev/null || true
+    wait "$LIPCART_PID" 2>/dev/null || true
   fi
   rm -rf "$work"
 }
 trap cleanup EXIT
-# Running and not a zombie (kill -0 succeeds on an exited child that is not yet reaped).
-alive() { [ -e "/proc/$1/status" ] && ! grep -q '^State:[[:space:]]*Z' "/proc/$1/status"; }
 fail() {
   echo "FAIL: $*" >&2
   echo "--- server log:" >&2
@@ -26,19 +25,9 @@ fail() {
   exit 1
 }
 
-"$server_bin" --listen 127.0.0.1:0 --model "$model" --log-level info >"$work/server.log" 2>&1 &
-server_pid=$!
-# The bound port is in the startup line "listening on 127.0.0.1:0 (port N, plaintext)";
-# poll for it, at most 10 s.
-port=
-for _ in $(seq 100); do
-  port=$(sed -n 's/.*listening on .* (port \([0-9][0-9]*\),.*/\1/p' "$work/server.log")
-  [ -n "$port" ] && break
-  alive "$server_pid" || fail "lipcart-server exited before listening"
-  sleep 0.1
-done
-[ -n "$port" ] || fail "no 'listening on' line within 10 s"
-addr=127.0.0.1:$port
+lipcart_start "$work/server.log" "$server_bin" --model "$model" --log-level info ||
+  fail "lipcart-server did not start"
+addr=127.0.0.1:$LIPCART_PORT
 timeout 10 "$client_bin" health --server "$addr" >/dev/null || fail "health is not SERVING"
 
 # One file name in three directories: a .trc names its own file in its first line.
@@ -87,14 +76,8 @@ awk -F, '
   }' "$work/synth/hello_world.csv" "$work/int16.csv" || fail "int16 values are outside the bound"
 
 # A clean shutdown: SIGTERM, then exit status 0 within 10 s.
-kill -TERM "$server_pid"
-for _ in $(seq 100); do
-  alive "$server_pid" || break
-  sleep 0.1
-done
-if alive "$server_pid"; then fail "lipcart-server still running 10 s after SIGTERM"; fi
 status=0
-wait "$server_pid" || status=$?
-server_pid=
-[ "$status" -eq 0 ] || fail "lipcart-server exited with status $status after SIGTERM"
+lipcart_stop "$LIPCART_PID" 10 || status=$?
+LIPCART_PID=
+[ "$status" -eq 0 ] || fail "lipcart-server exited with status $status after SIGTERM (124: still running after 10 s)"
 echo "PASS: lipcart-client animate output is byte-identical to lipcart synth"
