@@ -25,6 +25,8 @@ sentence=models/refspeaker/labels/s0001.lab
 
 fail() { echo "test-image: FAIL: $*" >&2; exit 1; }
 log() { echo "test-image: $*"; }
+checks=0  # checks passed, for the closing line
+passed() { checks=$((checks + 1)); log "$*"; }
 [ "$(id -u)" -eq 0 ] || fail "needs root (rootful podman with vfs storage)"
 
 t_start=$SECONDS
@@ -77,6 +79,8 @@ log "Debian mirror from apt sources: $mirror"
 t0=$SECONDS
 debootstrap --variant=minbase bookworm "$tmp/rootfs" "$mirror" >"$tmp/debootstrap.log" 2>&1 ||
   { tail -20 "$tmp/debootstrap.log" >&2; fail "debootstrap"; }
+# As Debian's official images: no package cache or lists (the Dockerfile runs apt-get update).
+rm -rf "$tmp/rootfs"/var/cache/apt/archives/*.deb "$tmp/rootfs"/var/lib/apt/lists/*
 tar -C "$tmp/rootfs" -c . | podman import - "$base" >/dev/null
 rm -rf "$tmp/rootfs"
 t_base=$((SECONDS - t0))
@@ -90,12 +94,13 @@ t_build=$((SECONDS - t0))
 size_bytes=$(podman image inspect --format '{{.Size}}' "$image")
 size_mb=$(awk -v b="$size_bytes" 'BEGIN{printf "%.1f", b/1e6}')
 base_mb=$(awk -v b="$(podman image inspect --format '{{.Size}}' "$base")" 'BEGIN{printf "%.1f", b/1e6}')
-log "built $image in ${t_build} s: ${size_mb} MB (base ${base_mb} MB)"
+passed "built $image in ${t_build} s: ${size_mb} MB (base ${base_mb} MB)"
 
 user=$(podman image inspect --format '{{.Config.User}}' "$image")
 [ -n "$user" ] && [ "${user%%:*}" != "0" ] && [ "${user%%:*}" != "root" ] || fail "image runs as '$user'"
 podman image inspect --format '{{json .Config.Healthcheck}}' "$image" | grep -q lipcart-client ||
   fail "image has no HEALTHCHECK with lipcart-client (built without --format docker?)"
+passed "image config: user $user, HEALTHCHECK runs lipcart-client"
 
 # The host side of the checks: the project's client and offline tool.
 for b in "$client" "$offline"; do
@@ -116,9 +121,11 @@ metrics_port=$(free_port)
 
 container=lipcart-test-$$
 # --read-only: as under Kubernetes' readOnlyRootFilesystem; configuration only through env.
+# Without systemd podman cannot schedule the HEALTHCHECK (it says so on stderr, kept in
+# run.err); the check is run once below by hand.
 podman run -d --name "$container" --network host --read-only \
   -e LIPCART_LISTEN="127.0.0.1:$grpc_port" -e LIPCART_METRICS="127.0.0.1:$metrics_port" \
-  "$image" >/dev/null
+  "$image" >/dev/null 2>"$tmp/run.err" || { cat "$tmp/run.err" >&2; fail "podman run"; }
 log "container $container on 127.0.0.1:$grpc_port (metrics $metrics_port)"
 
 deadline=$((SECONDS + 60))
@@ -131,14 +138,16 @@ until "$client" health --server "127.0.0.1:$grpc_port" >/dev/null 2>&1; do
   sleep 0.5
 done
 health=$("$client" health --server "127.0.0.1:$grpc_port")
-log "health from the host: $health"
+passed "health from the host: $health"
 podman healthcheck run "$container" >/dev/null 2>&1 || fail "the image's HEALTHCHECK failed"
-log "the image's HEALTHCHECK (lipcart-client inside the container): healthy"
+passed "the image's HEALTHCHECK (lipcart-client inside the container): healthy"
 uid=$(podman exec "$container" id -u)
 [ "$uid" != "0" ] || fail "server runs as root"
+passed "the server runs as uid $uid on a read-only root filesystem"
 
 "$client" info --server "127.0.0.1:$grpc_port" >"$tmp/info.txt" || fail "info"
 grep -q lipcart-default "$tmp/info.txt" || fail "default model not loaded: $(cat "$tmp/info.txt")"
+passed "info: the default model lipcart-default is loaded from /models"
 # Same file name in three directories: a TRC header holds the file's name.
 name=$(basename "$sentence" .lab)
 mkdir -p "$tmp/served" "$tmp/streamed" "$tmp/offline"
@@ -154,19 +163,20 @@ for how in served streamed; do
     fail "$how frames differ from lipcart synth's"
 done
 log "animate $sentence: $(cat "$tmp/animate.txt")"
-log "Animate and AnimateStream through the container: byte-identical to lipcart synth"
+passed "Animate and AnimateStream through the container: byte-identical to lipcart synth"
 
 metrics=$(curl -fsS "http://127.0.0.1:$metrics_port/metrics") || fail "metrics endpoint"
 streams=$(awk '$1=="lipcart_streams_total"{print $2}' <<<"$metrics")
 [ "${streams%.*}" -ge 2 ] 2>/dev/null || fail "lipcart_streams_total is '$streams', want >= 2"
-log "metrics: lipcart_streams_total $streams"
+passed "metrics: lipcart_streams_total $streams"
 
 t0=$SECONDS
-podman stop -t 15 "$container" >/dev/null
+podman stop -t 15 "$container" >/dev/null 2>>"$tmp/run.err"
 exit_code=$(podman inspect --format '{{.State.ExitCode}}' "$container")
 [ "$exit_code" = "0" ] || { podman logs "$container" >&2; fail "exit status $exit_code after SIGTERM"; }
 podman logs "$container" 2>&1 | grep -q "shutting down" || fail "no drain logged on SIGTERM"
-log "SIGTERM: drained and exited 0 in $((SECONDS - t0)) s"
+passed "SIGTERM: drained and exited 0 in $((SECONDS - t0)) s"
 
 echo "test-image: PASS  image ${size_mb} MB (base ${base_mb} MB), base import ${t_base} s," \
   "image build ${t_build} s, whole test $((SECONDS - t_start)) s"
+echo "test-image: $checks passed, 0 failed"
