@@ -14,7 +14,7 @@
 #   LIPCART_BUILD_DIR=build-b bash deploy/test-lb.sh
 #
 # LIPCART_BUILD_DIR (default build/) must hold lipcart-server and lipcart-client. Needs nginx
-# (deploy/install-deps.sh installs it). About 35 s.
+# (deploy/install-deps.sh installs it). About 30 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
