@@ -120,6 +120,8 @@ Result<Utterance> LoadUtterance(const std::filesystem::path& trc_path,
                                 const std::filesystem::path& label_path, const PhoneSet& phones,
                                 const CorpusOptions& options) {
   LIPCART_ASSIGN_OR_RETURN(MarkerTrack raw, ReadTrcFile(trc_path));
+  auto gaps = FillGaps(&raw, options.gaps);
+  if (!gaps.ok()) return gaps.status().WithContext(trc_path.string());
   const std::string label_name = label_path.string();
   std::vector<LabelSegment> labels;
   if (HasSuffix(label_name, ".TextGrid") || HasSuffix(label_name, ".textgrid")) {
@@ -146,6 +148,20 @@ Result<Utterance> LoadUtterance(const std::filesystem::path& trc_path,
   u.id = trc_path.stem().string();
   u.track = std::move(track);
   u.phones = std::move(timed);
+  // The resampler reads one sample beyond each side (more when it low-passes first).
+  const double reach_s =
+      1.0 / raw.rate_hz +
+      (raw.rate_hz > options.frame_rate.hz() ? 2.0 / options.frame_rate.hz() : 0);
+  for (const MarkerGap& g : *gaps) {
+    if (g.filled) continue;
+    const auto ticks = [](double s) {
+      return static_cast<Ticks>(std::llround(s * static_cast<double>(kTicksPerSecond)));
+    };
+    u.excluded.push_back(
+        {ticks(std::max(0.0, g.start_s - reach_s)), ticks(g.end_s + reach_s),
+         "marker " + g.marker + " missing for " + std::to_string(g.samples()) + " samples"});
+  }
+  u.gaps = std::move(gaps).value();
   return u;
 }
 
@@ -200,17 +216,33 @@ Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions
   return corpus;
 }
 
-Result<std::vector<HeadMotion>> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
-                                                Corpus* corpus, HeadFrame* frame) {
+Result<StabilisationReport> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
+                                            Corpus* corpus, HeadFrame* frame,
+                                            double rigid_tolerance_mm) {
+  const auto& names = corpus->marker_names;
+  for (const auto& r : rigid_markers) {
+    if (std::find(names.begin(), names.end(), r) == names.end()) {
+      std::string some;
+      for (size_t i = 0; i < names.size() && i < 6; ++i) some += (i ? ", " : "") + names[i];
+      return NotFoundError("rigid marker '" + r + "' is not a corpus marker (" +
+                           std::to_string(names.size()) + " markers: " + some +
+                           (names.size() > 6 ? ", ..." : "") + ")");
+    }
+  }
   std::vector<const MarkerTrack*> tracks;
   for (const auto& u : corpus->utterances) tracks.push_back(&u.track);
   LIPCART_ASSIGN_OR_RETURN(*frame, FitHeadFrame(tracks, rigid_markers));
-  std::vector<HeadMotion> motion;
+  StabilisationReport report;
+  LIPCART_ASSIGN_OR_RETURN(report.spread_mm, RigidMarkerSpread(*frame, tracks));
+  if (*std::max_element(report.spread_mm.begin(), report.spread_mm.end()) > rigid_tolerance_mm) {
+    LIPCART_ASSIGN_OR_RETURN(report.not_rigid,
+                             FindNotRigidMarkers(tracks, rigid_markers, rigid_tolerance_mm));
+  }
   for (auto& u : corpus->utterances) {
     LIPCART_ASSIGN_OR_RETURN(auto m, StabiliseTrack(*frame, &u.track));
-    motion.push_back(m);
+    report.motion.push_back(m);
   }
-  return motion;
+  return report;
 }
 
 Status StabiliseCorpus(const HeadFrame& frame, Corpus* corpus) {

@@ -102,6 +102,43 @@ Result<HeadMotion> StabiliseTrack(const HeadFrame& frame, MarkerTrack* track) {
   return HeadMotion{std::sqrt(rot2 / n), std::sqrt(trans2 / n)};
 }
 
+Result<std::vector<double>> RigidMarkerSpread(const HeadFrame& frame,
+                                              const std::vector<const MarkerTrack*>& tracks) {
+  std::vector<double> sum2(frame.rigid_markers.size(), 0.0);
+  int64_t n = 0;
+  for (const MarkerTrack* t : tracks) {
+    LIPCART_ASSIGN_OR_RETURN(auto idx, RigidIndices(*t, frame.rigid_markers));
+    for (int f = 0; f < t->num_frames(); ++f) {
+      const Eigen::Matrix3Xd p = RigidPoints(*t, idx, f);
+      const RigidTransform x = FitRigid(p, frame.reference);
+      const Eigen::Matrix3Xd residual =
+          ((x.rotation * p).colwise() + x.translation) - frame.reference;
+      for (size_t i = 0; i < idx.size(); ++i) {
+        sum2[i] += residual.col(static_cast<Eigen::Index>(i)).squaredNorm();
+      }
+      ++n;
+    }
+  }
+  for (double& v : sum2) v = std::sqrt(v / static_cast<double>(std::max<int64_t>(n, 1)));
+  return sum2;
+}
+
+Result<std::vector<NotRigid>> FindNotRigidMarkers(const std::vector<const MarkerTrack*>& tracks,
+                                                  const std::vector<std::string>& rigid_markers,
+                                                  double tolerance_mm) {
+  std::vector<NotRigid> out;
+  std::vector<std::string> set = rigid_markers;
+  while (set.size() > 3) {
+    LIPCART_ASSIGN_OR_RETURN(const HeadFrame frame, FitHeadFrame(tracks, set));
+    LIPCART_ASSIGN_OR_RETURN(const auto spread, RigidMarkerSpread(frame, tracks));
+    const auto worst = std::max_element(spread.begin(), spread.end()) - spread.begin();
+    if (spread[static_cast<size_t>(worst)] <= tolerance_mm) break;
+    out.push_back({set[static_cast<size_t>(worst)], spread[static_cast<size_t>(worst)]});
+    set.erase(set.begin() + worst);
+  }
+  return out;
+}
+
 Status ValidateHeadFrame(const HeadFrame& frame, const std::vector<std::string>& marker_names) {
   if (!frame.enabled()) {
     return frame.reference.size() == 0

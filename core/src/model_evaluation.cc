@@ -106,6 +106,12 @@ Result<ModelEvaluation> EvaluateModel(std::shared_ptr<const Synthesizer> synthes
       } else {
         predicted = model.klt.mean.transpose().replicate(u.track.num_frames(), 1);
       }
+      if (options.align_predictions.enabled()) {
+        MarkerTrack t{model.marker_names, corpus.frame_rate.hz(), std::move(predicted)};
+        auto moved = StabiliseTrack(options.align_predictions, &t);
+        if (!moved.ok()) return moved.status().WithContext(u.id + " (aligning predictions)");
+        predicted = std::move(t.positions);
+      }
       LIPCART_RETURN_IF_ERROR(out.variants[v].metrics.Add(u.id, u.track.positions.topRows(rows),
                                                           predicted.topRows(rows), layout, u.phones,
                                                           model.phones, corpus.frame_rate));

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "lipcart/events.h"
+#include "lipcart/exclusion.h"
 
 namespace lipcart {
 namespace {
@@ -82,6 +83,9 @@ std::vector<PhoneTarget> ExtractTargets(const Corpus& corpus, const Klt& klt,
     const auto lo_ext = FindExtrema(lower.data(), frames, options.min_event_excursion_mm);
     for (size_t i = 0; i < utt.phones.size(); ++i) {
       const TimedPhone& p = utt.phones[i];
+      // A phone touching an excluded span has no trustworthy target; its neighbours keep it
+      // as their context.
+      if (OverlapsExcluded(utt, p.start, p.end)) continue;
       const double start = TicksToSeconds(p.start), end = TicksToSeconds(p.end);
       // Frames whose time lies in [start, end).
       const auto first = static_cast<int32_t>(std::ceil(start * rate - 1e-9));
@@ -158,14 +162,21 @@ Result<Model> Train(const Corpus& corpus, const PhoneSet& phones, const Question
   // KLT on a deterministic, evenly spread share of the utterances (paper, section 3).
   const auto klt_set =
       KltUtterances(static_cast<int>(corpus.utterances.size()), options.klt_fraction);
+  // Frames in excluded spans (long gaps, expressions) stay out of the fit.
+  std::vector<std::vector<bool>> kept;
   Eigen::Index klt_rows = 0;
-  for (int u : klt_set) klt_rows += corpus.utterances[static_cast<size_t>(u)].track.num_frames();
+  for (int u : klt_set) {
+    kept.push_back(KeptFrames(corpus.utterances[static_cast<size_t>(u)], corpus.frame_rate));
+    klt_rows += std::count(kept.back().begin(), kept.back().end(), true);
+  }
+  if (klt_rows == 0) return InvalidArgumentError("every KLT frame is in an excluded span");
   Eigen::MatrixXd klt_frames(klt_rows, input_dims);
   Eigen::Index row = 0;
-  for (int u : klt_set) {
-    const auto& pos = corpus.utterances[static_cast<size_t>(u)].track.positions;
-    klt_frames.middleRows(row, pos.rows()) = pos;
-    row += pos.rows();
+  for (size_t i = 0; i < klt_set.size(); ++i) {
+    const auto& pos = corpus.utterances[static_cast<size_t>(klt_set[i])].track.positions;
+    for (Eigen::Index f = 0; f < pos.rows(); ++f) {
+      if (kept[i][static_cast<size_t>(f)]) klt_frames.row(row++) = pos.row(f);
+    }
   }
   LIPCART_ASSIGN_OR_RETURN(model.klt, FitKlt(klt_frames, options.dims));
   klt_frames.resize(0, 0);

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -80,6 +81,37 @@ std::string Quoted(std::string_view s) {
   std::string q(1, '\'');  // appended piecewise: "'" + string trips GCC 12's -Wrestrict
   q.append(s).push_back('\'');
   return q;
+}
+
+// Splits a data row on single tabs, where an empty field is a missing sample (NaN), and parses
+// it into `values`. Returns the number of fields, trailing empty ones beyond `columns` not
+// counted; records the first unparseable field like the blank-separated scan does.
+size_t ParseTabRow(std::string_view line, size_t columns, double* values, size_t* bad_column,
+                   std::string_view* bad_token) {
+  std::vector<std::string_view> fields = SplitTabs(line);
+  while (fields.size() > columns && fields.back().empty()) fields.pop_back();
+  if (fields.size() != columns) return fields.size();
+  *bad_column = SIZE_MAX;
+  for (size_t k = 0; k < columns; ++k) {
+    const std::string_view f = fields[k];
+    bool ok = true;
+    if (k == 0) {
+      int64_t frame_number = 0;
+      ok = ParseNumber(f, &frame_number);
+    } else if (k == 1) {
+      double time = 0;
+      ok = ParseNumber(f, &time) && std::isfinite(time);
+    } else if (f.empty()) {
+      values[k - 2] = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      ok = ParseNumber(f, &values[k - 2]);
+    }
+    if (!ok && *bad_column == SIZE_MAX) {
+      *bad_column = k;
+      *bad_token = f;
+    }
+  }
+  return columns;
 }
 
 struct TrcHeader {
@@ -245,6 +277,10 @@ Result<MarkerTrack> ParseTrc(std::string_view text, std::string_view source) {
       ++count;
     }
     if (count == 0) continue;  // blank lines, e.g. line 6 and the end of the file
+    if (count != columns && line.find('\t') != std::string_view::npos) {
+      // Exporters write a marker that was not seen as empty tab-separated fields.
+      count = ParseTabRow(line, columns, row.data(), &bad_column, &bad_token);
+    }
     if (count != columns) return Error(source, line_no, expected_columns + std::to_string(count));
     if (bad_column == 0) {
       return Error(source, line_no, "Frame# " + Quoted(bad_token) + " is not an integer");
@@ -260,13 +296,10 @@ Result<MarkerTrack> ParseTrc(std::string_view text, std::string_view source) {
     for (int c = 0; c < num_values; ++c) {
       const bool unparsed = bad_column == static_cast<size_t>(c) + 2;
       const double v = row[c];
-      if (unparsed || !std::isfinite(v)) {
+      // NaN is a missing sample (the corpus loader fills or excludes it); infinity is not.
+      if (unparsed || std::isinf(v)) {
         std::string what = "marker " + track.marker_names[c / 3] + " " + kAxisNames[c % 3];
-        if (unparsed) {
-          what += ": " + Quoted(bad_token) + " is not a number";
-        } else {
-          what += std::isnan(v) ? " is NaN" : " is infinite";
-        }
+        what += unparsed ? ": " + Quoted(bad_token) + " is not a number" : " is infinite";
         return Error(source, line_no, what);
       }
       track.positions(frames, c) = v * h.scale_to_mm;

@@ -130,17 +130,28 @@ TEST_F(CorpusDir, RejectsAnEmptyDirectoryAndAMissingOne) {
             StatusCode::kNotFound);
 }
 
-TEST_F(CorpusDir, RejectsEmptyFilesAndNanSamples) {
+// A NaN sample is a missing one (filled, see gap_fill.h); a malformed number is an error.
+TEST_F(CorpusDir, RejectsEmptyFilesAndMalformedSamplesButFillsANanSample) {
   Write("a", Track(), kGoodLab);
   ASSERT_TRUE(WriteTextFile(dir_ / "a.lab", "").ok());
   ExpectError("a.lab");
   Write("a", Track(), kGoodLab);
-  std::string trc = FormatTrc(Track(), "a.trc");
-  const size_t row = trc.find("\n10\t");
-  const size_t value = trc.find('\t', trc.find('\t', row + 1) + 1) + 1;
-  trc.replace(value, trc.find('\t', value) - value, "nan");
-  ASSERT_TRUE(WriteTextFile(dir_ / "a.trc", trc).ok());
-  ExpectError("a.trc:");
+  const std::string good = FormatTrc(Track(), "a.trc");
+  const size_t row = good.find("\n10\t");
+  const size_t value = good.find('\t', good.find('\t', row + 1) + 1) + 1;
+  for (const char* sample : {"nan", "1.2.3"}) {
+    std::string trc = good;
+    trc.replace(value, trc.find('\t', value) - value, sample);
+    ASSERT_TRUE(WriteTextFile(dir_ / "a.trc", trc).ok());
+    if (std::string(sample) == "nan") {
+      auto c = LoadCorpus(dir_, DefaultEnglishPhoneSet(), CorpusOptions{});
+      ASSERT_TRUE(c.ok()) << c.status().ToString();
+      EXPECT_EQ(c->utterances[0].gaps.size(), 1u);
+      EXPECT_TRUE(c->utterances[0].track.positions.allFinite());
+    } else {
+      ExpectError("a.trc:16: marker");
+    }
+  }
 }
 
 TEST_F(CorpusDir, RejectsWrongColumnCounts) {

@@ -121,9 +121,27 @@ TEST(TrcParser, RejectsNonNumericTimeNamingFileAndLine) {
   EXPECT_EQ(ErrorOf(Header() + rows), "a.trc:8: Time 'soon' is not a finite number");
 }
 
-TEST(TrcParser, RejectsNanSampleNamingFileAndLine) {
+TEST(TrcParser, ReadsNanAsAMissingSample) {
   const std::string rows = "1\t0.0\t0\t1\t2\t3\t4\t5\n2\t0.01\t0\t1\t2\t3\tNaN\t5\n";
-  EXPECT_EQ(ErrorOf(Header() + rows), "a.trc:8: marker LL y is NaN");
+  const Result<MarkerTrack> t = ParseTrc(Header() + rows, "a.trc");
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  EXPECT_TRUE(std::isnan(t->positions(1, 4)));
+  EXPECT_EQ(t->positions(1, 5), 5.0);
+}
+
+// Motion-capture exporters leave a marker's fields empty in frames where it was not seen.
+TEST(TrcParser, ReadsEmptyTabSeparatedFieldsAsMissingSamples) {
+  const std::string rows = "1\t0.0\t\t\t\t3\t4\t5\n2\t0.01\t0\t1\t2\t3\t4\t5\t\n";
+  const Result<MarkerTrack> t = ParseTrc(Header() + rows, "a.trc");
+  ASSERT_TRUE(t.ok()) << t.status().ToString();
+  for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isnan(t->positions(0, c))) << c;
+  EXPECT_EQ(t->positions(0, 3), 3.0);
+  EXPECT_EQ(t->positions(1, 2), 2.0);  // a trailing tab is not a column
+}
+
+TEST(TrcParser, StillRejectsAMalformedNumberInATabSeparatedRowWithMissingFields) {
+  const std::string rows = "1\t0.0\t\t\t\t3\t4x\t5\n2\t0.01\t0\t1\t2\t3\t4\t5\n";
+  EXPECT_EQ(ErrorOf(Header() + rows), "a.trc:7: marker LL y: '4x' is not a number");
 }
 
 TEST(TrcParser, RejectsInfiniteSampleNamingFileAndLine) {
@@ -136,8 +154,8 @@ TEST(TrcParser, RejectsUnparseableNumberNamingFileLineAndMarker) {
   EXPECT_EQ(ErrorOf(Header() + rows), "a.trc:8: marker LL x: '3,5' is not a number");
 }
 
-TEST(TrcParser, RejectsMissingValueAsAColumnCountError) {
-  const std::string rows = "1\t0.0\t0\t1\t2\t3\t\t5\n2\t0.01\t0\t1\t2\t3\t4\t5\n";
+TEST(TrcParser, RejectsMissingValueInASpaceSeparatedRowAsAColumnCountError) {
+  const std::string rows = "1 0.0 0 1 2 3  5\n2\t0.01\t0\t1\t2\t3\t4\t5\n";
   EXPECT_EQ(ErrorOf(Header() + rows),
             "a.trc:7: expected 8 columns (Frame#, Time and 3 x 2 markers), found 7");
 }

@@ -23,6 +23,8 @@ struct CorpusArgs {
   int words = 8;
   uint64_t seed = 1;
   bool clean = false;
+  // Nuisance levels (SpeakerOptions); negative: the generator's default.
+  double smile_probability = -1, head_rotation_deg = -1, head_translation_mm = -1;
   // Set when --utterances or --words was given (they only apply to random text).
   const CLI::Option* utterances_opt = nullptr;
   const CLI::Option* words_opt = nullptr;
@@ -108,8 +110,11 @@ int RunCorpusSynth(const CorpusArgs& a) {
         "--utterances or --words (those are for random text)"));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const refspeaker::SpeakerOptions options =
+  refspeaker::SpeakerOptions options =
       a.clean ? refspeaker::SpeakerOptions::NoiseFree() : refspeaker::SpeakerOptions{};
+  if (a.smile_probability >= 0) options.smile_probability = a.smile_probability;
+  if (a.head_rotation_deg >= 0) options.head_rotation_deg = a.head_rotation_deg;
+  if (a.head_translation_mm >= 0) options.head_translation_mm = a.head_translation_mm;
   Totals totals;
   const Status st =
       a.labels.empty() ? SynthRandom(a, options, &totals) : SynthFromLabels(a, options, &totals);
@@ -145,6 +150,18 @@ void AddCorpusCommand(CLI::App& app, int* exit_code) {
                         ->check(CLI::Range(1, 1000));
   synth->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   synth->add_flag("--clean", args->clean, "No sensor noise or head motion");
+  synth
+      ->add_option("--smile-probability", args->smile_probability,
+                   "Share of utterances with a smile (default 0.06)")
+      ->check(CLI::Range(0.0, 1.0));
+  synth
+      ->add_option("--head-rotation", args->head_rotation_deg,
+                   "Peak head rotation per axis, deg (default 0.5)")
+      ->check(CLI::Range(0.0, 30.0));
+  synth
+      ->add_option("--head-translation", args->head_translation_mm,
+                   "Peak head translation per axis, mm (default 0.5)")
+      ->check(CLI::Range(0.0, 100.0));
   synth->callback([args, exit_code] { *exit_code = RunCorpusSynth(*args); });
 }
 

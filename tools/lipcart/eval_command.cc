@@ -4,12 +4,14 @@
 // tracks, recorded against synthesized, as SVG.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 
 #include "commands.h"
 #include "eval_report.h"
 #include "lipcart/corpus.h"
 #include "lipcart/evaluation.h"
+#include "lipcart/expression_screen.h"
 #include "lipcart/model_io.h"
 #include "lipcart/oracle.h"
 #include "lipcart/svg_plot.h"
@@ -19,9 +21,10 @@ namespace {
 
 struct EvalArgs {
   std::string model, corpus, split, plot, utterance, upper_lip, lower_lip, vertical_axis;
+  std::string head_frame;  // model file whose head frame the comparison is made in
   std::string plot_targets = "lips";
   std::vector<std::string> mouth_markers;
-  bool json = false, oracle = false, per_utterance = false;
+  bool json = false, oracle = false, per_utterance = false, without_expressions = false;
   double min_excursion = 0.5;
   SynthesisOptions options;
 };
@@ -177,12 +180,43 @@ int RunModel(const EvalArgs& a) {
   if (!corpus.ok()) {
     return Fail(corpus.status().WithContext("corpus " + a.corpus + " for model " + path));
   }
-  if (model->head_frame.enabled()) {
+  EvalOptions eopt;
+  HeadFrame frame = model->head_frame;
+  if (!a.head_frame.empty()) {
+    // Compare in another model's head frame, e.g. a model trained without --rigid against
+    // one trained with it: recordings and predictions are both aligned to that frame.
+    auto other = ReadModelFile(a.head_frame);
+    if (!other.ok()) return Fail(other.status().WithContext("--head-frame"));
+    if (!other->head_frame.enabled()) {
+      return Fail(InvalidArgumentError("--head-frame " + a.head_frame +
+                                       ": that model has no head frame (trained without --rigid)"));
+    }
+    frame = other->head_frame;
+    const bool same = model->head_frame.rigid_markers == frame.rigid_markers &&
+                      model->head_frame.reference == frame.reference;
+    if (!same) eopt.align_predictions = frame;
+  }
+  if (frame.enabled()) {
     // The model lives in its head frame; compare there (the mean pose too).
-    if (auto st = StabiliseCorpus(model->head_frame, &*corpus); !st.ok()) return Fail(st);
+    if (auto st = StabiliseCorpus(frame, &*corpus); !st.ok()) return Fail(st);
+  }
+  if (a.without_expressions) {
+    // Ground truth for measuring only: the speech-only frames a screen is meant to protect.
+    std::string bad;
+    std::erase_if(corpus->utterances, [&](const Utterance& u) {
+      const auto expr = std::filesystem::path(a.corpus) / (u.id + ".expr");
+      auto text = ReadTextFile(expr);
+      if (!text.ok()) {
+        bad = expr.string() + " is missing (--without-expressions needs <id>.expr files)";
+        return false;
+      }
+      auto spans = ParseExpressionSpans(*text, expr.string());
+      if (!spans.ok()) bad = spans.status().message();
+      return spans.ok() && !spans->empty();
+    });
+    if (!bad.empty()) return Fail(InvalidArgumentError(bad));
   }
   const std::string split = a.split.empty() ? "test" : a.split;
-  EvalOptions eopt;
   eopt.test_split_only = split == "test";
   eopt.mouth_markers = a.mouth_markers;
   eopt.synthesis = a.options;
@@ -233,6 +267,11 @@ void AddEvalCommand(CLI::App& app, int* exit_code) {
                   "test (ids with number mod 5 == 0) or all; default test, all with --oracle")
       ->check(CLI::IsMember({"test", "all"}));
   cmd->add_flag("--json", args->json, "Print every number as JSON");
+  cmd->add_flag("--without-expressions", args->without_expressions,
+                "Leave out utterances whose <id>.expr ground truth lists an expression");
+  cmd->add_option("--head-frame", args->head_frame,
+                  "Compare in this model's head frame (recordings and predictions aligned to "
+                  "it), e.g. to score a model trained without --rigid in a stabilised frame");
   cmd->add_option("--mouth-markers", args->mouth_markers,
                   "Comma-separated mouth markers (default: names with Lip, Mouth, Corner, Chin, "
                   "plus the lip centres)")

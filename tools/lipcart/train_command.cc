@@ -10,6 +10,7 @@
 #include "lipcart/labels.h"
 #include "lipcart/model_io.h"
 #include "lipcart/trainer.h"
+#include "train_conditioning.h"
 
 namespace lipcart::cli {
 namespace {
@@ -18,7 +19,8 @@ struct TrainArgs {
   std::string corpus, out, questions, name = "lipcart-model", rate = "60000/1001";
   std::string vertical_axis = "y", criterion = "weighted", event_rule = "prominent", split = "all";
   int threads = 0;
-  std::vector<std::string> rigid;
+  int max_gap_frames = 6;  // model frames: the longest gap that is filled (0.1 s at 59.94 Hz)
+  ConditioningOptions conditioning;
   TrainingOptions options;
 };
 
@@ -62,26 +64,6 @@ void PrintReport(const Model& m, double load_seconds) {
   std::printf("  time                %.2f s loading, %.2f s training\n", load_seconds, s.seconds);
 }
 
-// The head motion that --rigid removed: per utterance when there are few, else a summary.
-void PrintHeadMotion(const Corpus& corpus, const std::vector<HeadMotion>& motion) {
-  double rot = 0, trans = 0, max_rot = 0, max_trans = 0;
-  for (size_t i = 0; i < motion.size(); ++i) {
-    if (motion.size() <= 20) {
-      std::printf("  head motion %-12s %.3f deg, %.3f mm RMS\n", corpus.utterances[i].id.c_str(),
-                  motion[i].rms_rotation_deg, motion[i].rms_translation_mm);
-    }
-    rot += motion[i].rms_rotation_deg;
-    trans += motion[i].rms_translation_mm;
-    max_rot = std::max(max_rot, motion[i].rms_rotation_deg);
-    max_trans = std::max(max_trans, motion[i].rms_translation_mm);
-  }
-  const double n = static_cast<double>(std::max<size_t>(1, motion.size()));
-  std::printf(
-      "head motion removed (RMS per utterance): rotation mean %.3f max %.3f deg, "
-      "translation mean %.3f max %.3f mm\n",
-      rot / n, max_rot, trans / n, max_trans);
-}
-
 int RunTrain(TrainArgs& a) {
   CorpusOptions copt;
   if (!ParseFrameRate(a.rate.c_str(), &copt.frame_rate)) {
@@ -94,6 +76,7 @@ int RunTrain(TrainArgs& a) {
   copt.vertical_axis = axes.at(a.vertical_axis);
   copt.upper_lip = a.options.upper_lip;
   copt.lower_lip = a.options.lower_lip;
+  copt.gaps.max_gap_s = a.max_gap_frames / copt.frame_rate.hz();
   a.options.tree.criterion =
       a.criterion == "sum-of-means" ? SplitCriterion::kSumOfMeans : SplitCriterion::kWeighted;
   a.options.event_rule =
@@ -120,10 +103,10 @@ int RunTrain(TrainArgs& a) {
   const double load_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   HeadFrame head;
-  if (!a.rigid.empty()) {
-    auto motion = StabiliseCorpus(a.rigid, &*corpus, &head);
-    if (!motion.ok()) return Fail(motion.status().WithContext("--rigid"));
-    PrintHeadMotion(*corpus, *motion);
+  if (auto st = ConditionCorpus(a.conditioning, a.corpus, phones, questions, a.options, a.threads,
+                                &*corpus, &head);
+      !st.ok()) {
+    return Fail(st);
   }
   auto model = Train(*corpus, phones, questions, a.options, a.threads);
   if (!model.ok()) return Fail(model.status());
@@ -188,8 +171,31 @@ void AddTrainCommand(CLI::App& app, int* exit_code) {
                   "all, or train (leave out the test set: ids with number mod 5 == 0)")
       ->capture_default_str()
       ->check(CLI::IsMember({"all", "train"}));
-  cmd->add_option("--rigid", args->rigid,
+  auto& c = args->conditioning;
+  cmd->add_option("--rigid", c.rigid,
                   "Head-stabilise on these rigid markers (comma-separated, at least 3) first")
+      ->delimiter(',');
+  cmd->add_option("--rigid-tolerance", c.rigid_tolerance_mm,
+                  "Warn when a --rigid marker strays more than this from the head frame (mm RMS)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--max-gap", args->max_gap_frames,
+                  "Fill runs of missing samples up to this many model frames; exclude longer ones")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  cmd->add_option("--max-excluded", c.max_excluded,
+                  "Fail when more than this share of the frames is excluded (gaps, expressions)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--screen", c.screen.enabled,
+                "Exclude expressions (smiles...): stretches where cheeks, brows and mouth corners "
+                "stray from a first model's synthesis");
+  cmd->add_option("--screen-threshold", c.screen.threshold_mm,
+                  "Expression residual (mm RMS, smoothed) that flags a stretch")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
+  cmd->add_option("--screen-markers", c.screen.markers,
+                  "Expression markers (default: names with Cheek, Nasolabial, Brow, Corner)")
       ->delimiter(',');
   cmd->add_option("--threads", args->threads, "Tree-growing threads (0 = all cores)")
       ->capture_default_str();

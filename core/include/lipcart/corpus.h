@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "lipcart/gap_fill.h"
 #include "lipcart/head_frame.h"
 #include "lipcart/labels.h"
 #include "lipcart/marker_track.h"
@@ -24,12 +25,22 @@ struct CorpusOptions {
   // Labels may end this far, or one sample period if longer, beyond the last track sample
   // before it is an error (s).
   double label_tolerance_s = 0.010;
+  GapFillOptions gaps;  // missing samples: short runs filled, long runs excluded
+};
+
+// A stretch of an utterance that training leaves out, and why.
+struct ExcludedSpan {
+  Ticks start = 0, end = 0;
+  std::string reason;  // e.g. "marker CheekL missing for 30 samples"
 };
 
 struct Utterance {
   std::string id;
-  MarkerTrack track;               // at the corpus frame rate, markers in corpus order
-  std::vector<TimedPhone> phones;  // contiguous
+  MarkerTrack track;                 // at the corpus frame rate, markers in corpus order
+  std::vector<TimedPhone> phones;    // contiguous
+  std::vector<MarkerGap> gaps = {};  // missing samples found at load (times in s), all filled
+  // Spans training leaves out: long gaps (set at load), expressions (expression_screen.h).
+  std::vector<ExcludedSpan> excluded = {};
 };
 
 struct Corpus {
@@ -51,7 +62,9 @@ struct Corpus {
 bool IsTestUtterance(const std::string& id);
 
 // Loads one utterance. Errors name the file and line: unknown phones, labels that are
-// unsorted, overlapping, non-contiguous or beyond the track, and any TRC problem.
+// unsorted, overlapping, non-contiguous or beyond the track, and any TRC problem. Missing
+// samples are filled (FillGaps, before resampling); a gap longer than `options.gaps` becomes
+// an excluded span, widened by one source sample on each side (the resampler's reach).
 Result<Utterance> LoadUtterance(const std::filesystem::path& trc_path,
                                 const std::filesystem::path& label_path, const PhoneSet& phones,
                                 const CorpusOptions& options);
@@ -72,10 +85,19 @@ Result<Corpus> LoadCorpus(const std::filesystem::path& dir, const PhoneSet& phon
 // Builds a corpus from utterances already in memory (same checks on markers).
 Result<Corpus> MakeCorpus(std::vector<Utterance> utterances, const CorpusOptions& options);
 
-// Fits a head frame to every utterance of `corpus` and aligns them all to it; returns the
-// head motion removed from each utterance (same order).
-Result<std::vector<HeadMotion>> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
-                                                Corpus* corpus, HeadFrame* frame);
+// What head stabilisation did to a corpus.
+struct StabilisationReport {
+  std::vector<HeadMotion> motion;   // per utterance, corpus order
+  std::vector<double> spread_mm;    // per rigid marker: RigidMarkerSpread over the corpus
+  std::vector<NotRigid> not_rigid;  // FindNotRigidMarkers, when some spread > the tolerance
+};
+
+// Fits a head frame to every utterance of `corpus` and aligns them all to it. Fails on
+// fewer than 3 rigid markers, a repeated one, or one that is not a corpus marker (named).
+// Markers that stray more than `rigid_tolerance_mm` are reported, not dropped.
+Result<StabilisationReport> StabiliseCorpus(const std::vector<std::string>& rigid_markers,
+                                            Corpus* corpus, HeadFrame* frame,
+                                            double rigid_tolerance_mm = 0.5);
 // Aligns every utterance to an existing head frame (evaluation against a --rigid model).
 Status StabiliseCorpus(const HeadFrame& frame, Corpus* corpus);
 

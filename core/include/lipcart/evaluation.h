@@ -116,6 +116,9 @@ struct EvalOptions {
   bool test_split_only = true;             // IsTestUtterance ids only, else all
   std::vector<std::string> mouth_markers;  // empty: DefaultMouthMarkers
   SynthesisOptions synthesis;              // the method's options; baselines derive from it
+  // When enabled, every predicted frame (the mean pose too) is aligned to this head frame
+  // before it is compared: a model trained without --rigid, scored in another model's frame.
+  HeadFrame align_predictions;
 };
 
 struct EvalVariant {

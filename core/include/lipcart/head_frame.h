@@ -45,6 +45,24 @@ Result<HeadFrame> FitHeadFrame(const std::vector<const MarkerTrack*>& tracks,
 // Aligns every frame of `track` to `frame.reference`. Fails if a rigid marker is missing.
 Result<HeadMotion> StabiliseTrack(const HeadFrame& frame, MarkerTrack* track);
 
+// How far each rigid marker strays from its reference position once each frame is fitted
+// to the reference: the RMS distance over frames (mm), in `frame.rigid_markers` order. Tracks
+// may be aligned already or not. Sensor noise gives about 0.1-0.2 mm; a marker that moves
+// with the face (or is mislabelled) gives much more, and spoils the others' fit too.
+Result<std::vector<double>> RigidMarkerSpread(const HeadFrame& frame,
+                                              const std::vector<const MarkerTrack*>& tracks);
+
+struct NotRigid {
+  std::string marker;
+  double spread_mm = 0;  // its RigidMarkerSpread when it was found
+};
+// The markers of `rigid_markers` that are not rigid: while the worst one strays more than
+// `tolerance_mm` and more than 3 remain, it is named and the head frame refitted without it,
+// so one moving marker does not get the good ones blamed.
+Result<std::vector<NotRigid>> FindNotRigidMarkers(const std::vector<const MarkerTrack*>& tracks,
+                                                  const std::vector<std::string>& rigid_markers,
+                                                  double tolerance_mm);
+
 // Checks sizes, names and finiteness; `marker_names` are the model's markers.
 Status ValidateHeadFrame(const HeadFrame& frame, const std::vector<std::string>& marker_names);
 

@@ -23,7 +23,9 @@ struct PhoneTarget {
 // (at least one).
 std::vector<int> KltUtterances(int num_utterances, double fraction);
 
-// The per-phone targets of a corpus under a fitted KLT (paper, section 4).
+// The per-phone targets of a corpus under a fitted KLT (paper, section 4). Phones that
+// overlap an utterance's excluded spans give none (exclusion.h); the KLT is fitted without
+// the frames inside those spans.
 std::vector<PhoneTarget> ExtractTargets(const Corpus& corpus, const Klt& klt,
                                         const TrainingOptions& options, PhoneId silence);
 

@@ -16,7 +16,9 @@ namespace lipcart {
 // from the header's Units (mm, cm, m). `source` names the file in error messages, which
 // have the form "<source>:<line>: <what>". Rejected: empty input, a missing or malformed
 // header, NumMarkers or NumFrames disagreeing with the data, wrong column counts, numbers
-// that do not parse, NaN or infinite samples, non-positive rates, unknown units.
+// that do not parse, infinite samples, non-positive rates, unknown units. A missing sample,
+// written as NaN or (in tab-separated rows) as an empty field, is kept as NaN: the corpus
+// loader fills short gaps and excludes long ones (gap_fill.h).
 Result<MarkerTrack> ParseTrc(std::string_view text, std::string_view source);
 Result<MarkerTrack> ReadTrcFile(const std::filesystem::path& path);
 

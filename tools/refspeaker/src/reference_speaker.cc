@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "coarticulation.h"
+#include "lipcart/expression_screen.h"
 #include "lipcart/trc.h"
 #include "nuisance.h"
 #include "random.h"
@@ -222,6 +223,10 @@ Status WriteUtterance(const Utterance& u, const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec) return IoError("cannot create directory " + dir.string() + ": " + ec.message());
   LIPCART_RETURN_IF_ERROR(WriteTrcFile(u.track, dir / (u.id + ".trc")));
+  // The smiles' ground truth, for scoring expression screening; corpus loaders skip it.
+  std::vector<LabelledSpan> smiles;
+  for (const Span& s : u.smiles) smiles.push_back({s.start, s.end, "smile"});
+  LIPCART_RETURN_IF_ERROR(WriteTextFile(dir / (u.id + ".expr"), FormatExpressionSpans(smiles)));
   return WriteTextFile(dir / (u.id + ".lab"), FormatHtkLabels(u.labels));
 }
 

@@ -82,7 +82,8 @@ std::vector<LabelSegment> RandomPhoneSequence(int num_words, uint64_t seed);
 std::vector<LabelSegment> RandomPhoneSequence(int num_words, uint64_t seed,
                                               const RandomTextOptions& options);
 
-// Writes dir/<id>.trc and dir/<id>.lab (HTK), creating dir if needed.
+// Writes dir/<id>.trc, dir/<id>.lab (HTK) and dir/<id>.expr (the smile spans, ground truth
+// for expression screening; FormatExpressionSpans), creating dir if needed.
 Status WriteUtterance(const Utterance& u, const std::filesystem::path& dir);
 
 }  // namespace lipcart::refspeaker
