@@ -1,0 +1,106 @@
+// MBROLA .pho reader and writer. Durations are relative, so the reader accumulates them in
+// 100 ns ticks (rounded per phone: a sum of ms values then stays exact for ms inputs).
+#include <cmath>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "lipcart/phone_input.h"
+#include "phone_segments.h"
+#include "text_util.h"
+
+namespace lipcart {
+namespace {
+
+using phone_input::Ms;
+using phone_input::ParseDecimal;
+
+constexpr Ticks kTicksPerMs = kTicksPerSecond / 1000;
+// Below this a "duration" is almost surely seconds written where ms belong.
+constexpr double kMinDurationMs = 1.0;
+
+Status Error(std::string_view source, int line, const std::string& what) {
+  return text::LineError(source, line, what);
+}
+
+Status CheckPitch(const std::vector<std::string_view>& fields, std::string_view source, int line) {
+  if ((fields.size() - 2) % 2 != 0) {
+    return Error(source, line,
+                 "pitch point '" + std::string(fields.back()) +
+                     "' has no frequency: pitch points are 'position% Hz' pairs");
+  }
+  for (size_t i = 2; i + 1 < fields.size(); i += 2) {
+    double pos = 0, hz = 0;
+    if (!ParseDecimal(fields[i], &pos) || pos < 0 || pos > 100) {
+      return Error(source, line,
+                   "pitch position '" + std::string(fields[i]) +
+                       "' is not a percentage of the phone (0 to 100)");
+    }
+    if (!ParseDecimal(fields[i + 1], &hz) || hz <= 0) {
+      return Error(source, line,
+                   "pitch '" + std::string(fields[i + 1]) + "' is not a positive frequency in Hz");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::vector<LabelSegment>> ParsePho(std::string_view text, std::string_view source) {
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  std::vector<LabelSegment> segments;
+  Ticks t = 0;
+  int line_no = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (const size_t c = line.find(';'); c != std::string_view::npos) line = line.substr(0, c);
+    const std::vector<std::string_view> fields = text::SplitBlanks(line);
+    if (fields.empty() || (fields.size() == 1 && fields[0] == "#")) continue;
+    if (fields.size() < 2) {
+      return Error(source, line_no,
+                   "phone '" + std::string(fields[0]) +
+                       "' has no duration: expected 'phone duration_ms [pos% Hz]...'");
+    }
+    double ms = 0;
+    if (!ParseDecimal(fields[1], &ms)) {
+      return Error(source, line_no,
+                   "duration '" + std::string(fields[1]) + "' is not a number of milliseconds");
+    }
+    if (ms < 0) return Error(source, line_no, "duration " + Ms(ms) + " is negative");
+    if (ms < kMinDurationMs) {
+      return Error(source, line_no,
+                   "duration " + Ms(ms) +
+                       " is shorter than 1 ms; .pho durations are milliseconds (seconds given?)");
+    }
+    LIPCART_RETURN_IF_ERROR(CheckPitch(fields, source, line_no));
+    const Ticks d = std::llround(ms * static_cast<double>(kTicksPerMs));
+    std::string label(fields[0]);
+    if (label == "_") label.clear();  // silence, as an empty TextGrid interval
+    segments.push_back({t, t + d, std::move(label), line_no});
+    t += d;
+  }
+  if (segments.empty()) {
+    return Error(source, line_no == 0 ? 1 : line_no, "no phones (empty .pho file)");
+  }
+  return segments;
+}
+
+std::string FormatPho(const std::vector<LabelSegment>& segments) {
+  std::string out;
+  auto line = [&](std::string_view label, Ticks d) {
+    out += label.empty() ? "_" : std::string(label);
+    out += ' ';
+    out += phone_input::FormatFixed(d, kTicksPerMs, 4);
+    out += '\n';
+  };
+  if (!segments.empty() && segments.front().start > 0) line("_", segments.front().start);
+  for (const LabelSegment& s : segments) line(s.label, s.end - s.start);
+  return out;
+}
+
+}  // namespace lipcart
