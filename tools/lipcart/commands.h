@@ -7,6 +7,7 @@
 
 #include "lipcart/labels.h"
 #include "lipcart/model.h"
+#include "lipcart/phone_input.h"
 #include "lipcart/status.h"
 
 namespace lipcart::cli {
@@ -28,7 +29,9 @@ std::string DefaultModelPath();
 // error that says how to make one. *used_path is set to the file that was read.
 Result<Model> LoadModelOrDefault(const std::string& path, std::string* used_path = nullptr);
 
-// Reads a phone file by extension: .TextGrid, else HTK .lab.
-Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path);
+// Reads a phone file by extension (.TextGrid, .pho, .json, .marks/.jsonl, else HTK .lab) and
+// applies options.phone_map (core's ReadPhoneInput, shared with lipcart-client).
+Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path,
+                                                const PhoneInputOptions& options = {});
 
 }  // namespace lipcart::cli

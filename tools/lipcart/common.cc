@@ -31,10 +31,9 @@ Result<Model> LoadModelOrDefault(const std::string& path, std::string* used_path
   return ReadModelFile(file);
 }
 
-Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".TextGrid" || ext == ".textgrid") return ReadTextGridFile(path);
-  return ReadHtkLabelFile(path);
+Result<std::vector<LabelSegment>> ReadPhoneFile(const std::string& path,
+                                                const PhoneInputOptions& options) {
+  return ReadPhoneInput(path, options);
 }
 
 }  // namespace lipcart::cli

@@ -16,6 +16,7 @@ struct SynthArgs {
   std::string model, phones, out, rate, interpolation = "catmull-rom";
   std::vector<std::string> markers;
   SynthesisOptions options;
+  PhoneInputOptions input;
 };
 
 int RunSynth(SynthArgs& a) {
@@ -41,7 +42,7 @@ int RunSynth(SynthArgs& a) {
       return Fail(NotFoundError("--marker '" + name + "' is not in the model"));
     a.options.markers.push_back(static_cast<int>(it - names.begin()));
   }
-  auto labels = ReadPhoneFile(a.phones);
+  auto labels = ReadPhoneFile(a.phones, a.input);
   if (!labels.ok()) return Fail(labels.status());
   auto phones = LabelsToPhones(*labels, model->phones, a.phones);
   if (!phones.ok()) return Fail(phones.status());
@@ -62,7 +63,18 @@ void AddSynthCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = app.add_subcommand("synth", "Synthesize marker frames for a timed phone file");
   cmd->add_option("--model", args->model, "Model file (default: the bundled default model)");
-  cmd->add_option("--phones", args->phones, "Timed phones: HTK .lab or .TextGrid")->required();
+  cmd->add_option("--phones", args->phones,
+                  "Timed phones: .lab (HTK), .TextGrid, .pho (MBROLA), .json, .marks/.jsonl "
+                  "(speech marks); docs/phone-input.md")
+      ->required();
+  cmd->add_option("--phone-map", args->input.phone_map,
+                  "Label set of --phones: none (the model's), espeak, festival, timit, ipa, or a "
+                  ".tsv table")
+      ->capture_default_str();
+  cmd->add_option("--last-phone-ms", args->input.speech_marks.last_phone_ms,
+                  "Speech marks: duration of the last phoneme (ms)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 60000.0));
   cmd->add_option("--out", args->out, "Output .trc or .csv")->required();
   cmd->add_option("--rate", args->rate, "Output frame rate (default: the model's)");
   cmd->add_option("--interpolation", args->interpolation, "catmull-rom or linear")
