@@ -96,7 +96,7 @@ class Parser {
       ++pos_;
       Value member;
       LIPCART_RETURN_IF_ERROR(ParseValue(&member, depth + 1));
-      v->keys.emplace_back(std::move(key), std::move(member));
+      v->keys.push_back({std::move(key), std::move(member)});
       SkipSpace();
       if (pos_ >= s_.size()) return Error("file ends inside an object (truncated?)");
       if (s_[pos_] == '}') {

@@ -12,18 +12,27 @@
 
 namespace lipcart::json {
 
+struct Member;
+
 struct Value {
   enum class Type { kNull, kBool, kNumber, kString, kArray, kObject };
   Type type = Type::kNull;
   bool boolean = false;
   double number = 0;
-  std::string text;                                 // kString (UTF-8), and kNumber as written
-  std::vector<Value> items;                         // kArray
-  std::vector<std::pair<std::string, Value>> keys;  // kObject, in file order
-  int line = 0;                                     // 1-based line where the value starts
+  std::string text;          // kString (UTF-8), and kNumber as written
+  std::vector<Value> items;  // kArray
+  // kObject, in file order. Not std::pair<std::string, Value>: a pair of an incomplete type is
+  // undefined behaviour, and clang 14 (the fuzz build) rejects it.
+  std::vector<Member> keys;
+  int line = 0;  // 1-based line where the value starts
 
   // The member named `key` of an object, or nullptr.
   const Value* Find(std::string_view key) const;
+};
+
+struct Member {
+  std::string key;
+  Value value;
 };
 
 const char* TypeName(Value::Type type);
