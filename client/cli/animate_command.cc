@@ -18,6 +18,7 @@ struct AnimateArgs {
   std::string phones, out, rate;
   bool int16 = false, stream = false;
   AnimateOptions options;
+  PhoneInputOptions input;
 };
 
 // AnimateStream: phones pushed one by one while another thread receives, as a TTS engine
@@ -66,7 +67,7 @@ int RunAnimate(AnimateArgs& a) {
     a.options.output_rate = r;
   }
   a.options.encoding = a.int16 ? Encoding::kInt16 : Encoding::kFloat32;
-  auto phones = ReadPhones(a.phones);
+  auto phones = ReadPhones(a.phones, a.input);
   if (!phones.ok()) return Fail(phones.status());
   auto client = Client::Connect(a.server);
   if (!client.ok()) return Fail(client.status());
@@ -95,7 +96,18 @@ void AddAnimateCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<AnimateArgs>();
   CLI::App* cmd = app.add_subcommand("animate", "Animate a timed phone file on the server");
   cmd->add_option("--server", args->server, "Server address")->capture_default_str();
-  cmd->add_option("--phones", args->phones, "Timed phones: HTK .lab or .TextGrid")->required();
+  cmd->add_option("--phones", args->phones,
+                  "Timed phones: .lab (HTK), .TextGrid, .pho (MBROLA), .json, .marks/.jsonl "
+                  "(speech marks); docs/phone-input.md")
+      ->required();
+  cmd->add_option("--phone-map", args->input.phone_map,
+                  "Label set of --phones: none (the model's), espeak, festival, timit, ipa, or a "
+                  ".tsv table")
+      ->capture_default_str();
+  cmd->add_option("--last-phone-ms", args->input.speech_marks.last_phone_ms,
+                  "Speech marks: duration of the last phoneme (ms)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 60000.0));
   cmd->add_option("--out", args->out, "Output .trc or .csv")->required();
   cmd->add_option("--model", args->options.model, "Model name (default: the server's default)");
   cmd->add_flag("--int16", args->int16, "Receive ENCODING_INT16 chunks (decoded; lossy)");

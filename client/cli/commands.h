@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lipcart/client/client.h"
+#include "lipcart/phone_input.h"
 
 namespace lipcart::client::cli {
 
@@ -20,8 +21,10 @@ void AddLoadCommand(CLI::App& app, int* exit_code);
 // Prints "lipcart-client: <status>" and returns the exit code for it.
 int Fail(const Status& status);
 
-// Reads an HTK .lab or Praat .TextGrid file into client phones (labels sent as written;
-// empty TextGrid intervals become "sil").
-Result<std::vector<TimedPhone>> ReadPhones(const std::string& path);
+// Reads a phone file with core's ReadPhoneInput (the same readers and phone maps as
+// `lipcart synth`: .lab, .TextGrid, .pho, .json, .marks/.jsonl) into client phones; labels
+// are sent as mapped, empty (silence) labels become "sil".
+Result<std::vector<TimedPhone>> ReadPhones(const std::string& path,
+                                           const PhoneInputOptions& options = {});
 
 }  // namespace lipcart::client::cli

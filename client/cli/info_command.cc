@@ -12,10 +12,9 @@ int Fail(const Status& status) {
   return status.code() == Code::kInvalidArgument || status.code() == Code::kNotFound ? 2 : 1;
 }
 
-Result<std::vector<TimedPhone>> ReadPhones(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  auto labels =
-      (ext == ".TextGrid" || ext == ".textgrid") ? ReadTextGridFile(path) : ReadHtkLabelFile(path);
+Result<std::vector<TimedPhone>> ReadPhones(const std::string& path,
+                                           const PhoneInputOptions& options) {
+  auto labels = ReadPhoneInput(path, options);
   if (!labels.ok()) {
     const bool missing = labels.status().code() == StatusCode::kIoError ||
                          labels.status().code() == StatusCode::kNotFound;

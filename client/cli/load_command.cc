@@ -50,7 +50,8 @@ void AddLoadCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, kMaxLoadDurationS));
   cmd->add_flag("--paced", o.paced, "PACING_REALTIME calls; report per-frame lateness");
-  cmd->add_option("--phones", args->phones, "Utterance (.lab/.TextGrid; default: built-in)");
+  cmd->add_option("--phones", args->phones,
+                  "Utterance (.lab/.TextGrid/.pho/.json/.marks; default: built-in)");
   cmd->add_option("--model", o.model, "Model name (default: the server's default)");
   cmd->add_flag("--int16", o.int16, "Request ENCODING_INT16");
   cmd->add_option("--frames-per-chunk", o.frames_per_chunk,
