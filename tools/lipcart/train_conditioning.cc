@@ -67,8 +67,8 @@ void ReportHead(const Corpus& corpus, const StabilisationReport& r, const Condit
   for (const NotRigid& bad : r.not_rigid) {
     std::fprintf(stderr,
                  "warning: --rigid marker %s is not rigid: it strays %.3f mm RMS from the head "
-                 "frame fitted to the others (tolerance %.3f mm, --rigid-tolerance); leave it "
-                 "out of --rigid\n",
+                 "frame after alignment (tolerance %.3f mm, --rigid-tolerance; the others "
+                 "were checked without it); leave it out of --rigid\n",
                  bad.marker.c_str(), bad.spread_mm, c.rigid_tolerance_mm);
   }
 }
