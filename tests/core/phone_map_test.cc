@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -167,6 +168,28 @@ TEST(PhoneMap, RejectsMalformedTables) {
   EXPECT_THAT(error("a\t \n"), HasSubstr("x.tsv:1: symbol 'a' maps to no phone"));
   EXPECT_THAT(error("#! shout\n"), HasSubstr("x.tsv:1: unknown directive"));
   EXPECT_THAT(error("# nothing\n"), HasSubstr("no entries"));
+}
+
+TEST(PhoneMap, ReadsACustomTableFileWithSplitsAndMerges) {
+  namespace fs = std::filesystem;
+  const fs::path path =
+      fs::temp_directory_path() / ("lipcart_polly_visemes_" + std::to_string(::getpid()) + ".tsv");
+  ASSERT_TRUE(WriteTextFile(path,
+                            "# Polly visemes, roughly\nsil\tsil\np\tp\tp\na\taa\n"
+                            "@\tah r\n")
+                  .ok());
+  const auto map = LoadPhoneMap(path.string());
+  fs::remove(path);
+  ASSERT_TRUE(map.ok()) << map.status().ToString();
+  ASSERT_TRUE(map->has_value());
+  EXPECT_EQ((*map)->name(), path.stem().string());
+  std::vector<LabelSegment> out;
+  // "p" merges into a following "p" (its third column), "@" splits in two.
+  EXPECT_EQ(MapSymbols(**map, {"sil", "p", "p", "a", "@"}, &out),
+            (Phones{"sil", "p", "aa", "ah", "r"}));
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(out[1].start, 500'000);
+  EXPECT_EQ(out[1].end, 1'500'000);
 }
 
 TEST(PhoneMap, NoneMeansNoMapAndAMissingTableFileIsNamed) {
