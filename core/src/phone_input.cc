@@ -2,13 +2,16 @@
 // and `lipcart-client animate` share.
 #include "lipcart/phone_input.h"
 
+#include <cctype>
+
 #include "lipcart/phone_map.h"
 
 namespace lipcart {
 
 PhoneFileFormat PhoneFileFormatFor(const std::filesystem::path& path) {
-  const std::string ext = path.extension().string();
-  if (ext == ".TextGrid" || ext == ".textgrid") return PhoneFileFormat::kTextGrid;
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".textgrid") return PhoneFileFormat::kTextGrid;
   if (ext == ".pho") return PhoneFileFormat::kPho;
   if (ext == ".json") return PhoneFileFormat::kJson;
   if (ext == ".marks" || ext == ".jsonl") return PhoneFileFormat::kSpeechMarks;

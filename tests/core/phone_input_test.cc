@@ -312,6 +312,8 @@ TEST(PhoneInput, PicksTheReaderByExtension) {
   EXPECT_EQ(PhoneFileFormatFor("a.marks"), PhoneFileFormat::kSpeechMarks);
   EXPECT_EQ(PhoneFileFormatFor("a.jsonl"), PhoneFileFormat::kSpeechMarks);
   EXPECT_EQ(PhoneFileFormatFor("a.txt"), PhoneFileFormat::kHtk);
+  EXPECT_EQ(PhoneFileFormatFor("A.PHO"), PhoneFileFormat::kPho);
+  EXPECT_EQ(PhoneFileFormatFor("a.TEXTGRID"), PhoneFileFormat::kTextGrid);
 }
 
 TEST(PhoneInput, ReadsAPhoFileAndMapsItsEspeakSymbols) {

@@ -47,7 +47,7 @@ std::string FormatSpeechMarks(const std::vector<LabelSegment>& segments);
 
 enum class PhoneFileFormat { kHtk, kTextGrid, kPho, kJson, kSpeechMarks };
 
-// By extension: .TextGrid/.textgrid, .pho, .json, .marks/.jsonl, else HTK (.lab and
+// By extension, in any case: .TextGrid, .pho, .json, .marks/.jsonl, else HTK (.lab and
 // anything unrecognised, as before).
 PhoneFileFormat PhoneFileFormatFor(const std::filesystem::path& path);
 
