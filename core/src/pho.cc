@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "lipcart/phone_input.h"
+#include "lipcart/synthesizer.h"
 #include "phone_segments.h"
 #include "text_util.h"
 
@@ -78,6 +79,14 @@ Result<std::vector<LabelSegment>> ParsePho(std::string_view text, std::string_vi
                        " is shorter than 1 ms; .pho durations are milliseconds (seconds given?)");
     }
     LIPCART_RETURN_IF_ERROR(CheckPitch(fields, source, line_no));
+    // Bounded before rounding, so neither the tick count nor the running end can overflow.
+    if (ms > static_cast<double>(kMaxPhoneTime / kTicksPerMs) ||
+        t + std::llround(ms * static_cast<double>(kTicksPerMs)) > kMaxPhoneTime) {
+      return Error(source, line_no,
+                   "duration " + Ms(ms) + " ends the phones after " +
+                       phone_input::Seconds(TicksToSeconds(kMaxPhoneTime)) +
+                       ", the longest utterance lipcart handles");
+    }
     const Ticks d = std::llround(ms * static_cast<double>(kTicksPerMs));
     std::string label(fields[0]);
     if (label == "_") label.clear();  // silence, as an empty TextGrid interval

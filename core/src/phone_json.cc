@@ -7,6 +7,7 @@
 
 #include "json_lite.h"
 #include "lipcart/phone_input.h"
+#include "lipcart/synthesizer.h"
 #include "phone_segments.h"
 #include "text_util.h"
 
@@ -32,6 +33,13 @@ Status Time(const Value& obj, const char* key, double scale, std::string_view so
   }
   if (v->number < 0) {
     return Error(source, v->line, std::string("\"") + key + "\" time " + v->text + " is negative");
+  }
+  // Bounded before rounding, so the tick count and end - start cannot overflow.
+  if (v->number * scale > TicksToSeconds(kMaxPhoneTime)) {
+    return Error(source, v->line,
+                 std::string("\"") + key + "\" time " + v->text + " is after " +
+                     phone_input::Seconds(TicksToSeconds(kMaxPhoneTime)) +
+                     ", the longest utterance lipcart handles");
   }
   *out = std::llround(v->number * scale * static_cast<double>(kTicksPerSecond));
   return Status::Ok();

@@ -7,6 +7,7 @@
 
 #include "json_lite.h"
 #include "lipcart/phone_input.h"
+#include "lipcart/synthesizer.h"
 #include "phone_segments.h"
 #include "text_util.h"
 
@@ -47,6 +48,13 @@ Result<Mark> ReadMark(const Value& obj, std::string_view source) {
     return Error(source, time->line,
                  "\"time\" " + time->text +
                      " is not an integer: speech-mark times are milliseconds (seconds given?)");
+  }
+  // Bounded before the conversion, which is undefined for values beyond int64.
+  if (time->number > static_cast<double>(kMaxPhoneTime / kTicksPerMs)) {
+    return Error(source, time->line,
+                 "\"time\" " + time->text + " ms is after " +
+                     phone_input::Seconds(TicksToSeconds(kMaxPhoneTime)) +
+                     ", the longest utterance lipcart handles");
   }
   m.ms = static_cast<int64_t>(time->number);
   for (const auto& [key, out] : {std::pair{"type", &m.type}, std::pair{"value", &m.value}}) {
