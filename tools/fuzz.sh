@@ -4,22 +4,25 @@
 # New inputs go to <build>/corpus/<target>/ (the checked-in seeds are never modified) and
 # crashes to <build>/artifacts/. Prints one line per target: executions, rate, crashes.
 # Exits 1 if any target crashed, leaked or timed out.
-#   tools/fuzz.sh [SECONDS] [TARGET...]     targets: trc htk_labels textgrid questions
-#                                           expression_spans model request (default: all)
+#   tools/fuzz.sh [SECONDS] [TARGET...]     targets: trc htk_labels textgrid pho phone_json
+#                    speech_marks questions expression_spans model request (default: all)
 #   FUZZ_JOBS=2 runs that many targets at once; FUZZ_RUNS=N also stops a target after N
 #   executions (the long runs of docs/reliability.md: FUZZ_RUNS=10000000 tools/fuzz.sh 900).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
 shift || true
-all=(trc htk_labels textgrid questions expression_spans model request)
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FUZZ_JOBS:-1}
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DLIPCART_FUZZ=ON -DLIPCART_BUILD_TESTS=OFF -DLIPCART_BUILD_BENCHMARKS=OFF >/dev/null
+# Default: every target tests/fuzz/CMakeLists.txt defines.
+if [ ${#targets[@]} -eq 0 ]; then
+  mapfile -t targets < <(cmake --build "$build" --target help |
+    sed -n 's/^fuzz_\([a-z_]*\): .*/\1/p' | grep -vx make_model_seed)
+fi
 cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 run_one() {

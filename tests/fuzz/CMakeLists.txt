@@ -1,7 +1,8 @@
 # libFuzzer targets (LIPCART_FUZZ=ON, clang only): one executable per parser or loader.
 # The top CMakeLists.txt instruments every library with fuzzer-no-link,address,undefined;
 # only these executables link libFuzzer's main. Seeds: corpus/<target>/; runner: tools/fuzz.sh.
-set(LIPCART_FUZZ_CORE_TARGETS trc htk_labels textgrid questions expression_spans model)
+set(LIPCART_FUZZ_CORE_TARGETS trc htk_labels textgrid pho phone_json speech_marks questions
+                              expression_spans model)
 foreach(name ${LIPCART_FUZZ_CORE_TARGETS})
   add_executable(fuzz_${name} ${name}_fuzz.cc)
   target_link_libraries(fuzz_${name} PRIVATE lipcart::core lipcart_warnings)
