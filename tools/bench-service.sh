@@ -5,7 +5,8 @@
 #   3. REALTIME capacity: the most concurrent paced streams whose per-frame lateness p99 stays
 #      under 10 ms with no errors, per frames_per_chunk, with the server's peak RSS.
 # Server, baseline and load tester share this machine's cores; the load tester's own CPU use
-# is part of every number. Usage: tools/bench-service.sh [--quick]
+# is part of every number. Usage: tools/bench-service.sh [--quick]; LIPCART_BENCH_LADDER="1000 2000"
+# and LIPCART_BENCH_CHUNKS="4 8" override the REALTIME steps.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${LIPCART_BUILD_DIR:-build}
@@ -22,8 +23,11 @@ phones=models/samples/hello_world.lab  # 1.36 s, 82 frames
 if [ $quick = 1 ]; then
   rounds=1 fast_s=2 ttff_s=2 paced_s=4 ladder="250 1000" chunks="1 4"
 else
-  rounds=3 fast_s=8 ttff_s=6 paced_s=12 ladder="250 500 1000 1500 2000 2500 3000 4000" chunks="1 2 4"
+  rounds=3 fast_s=8 ttff_s=6 paced_s=12 ladder="250 500 1000 1500 2000 2500 3000 4000" chunks="1 2 4 8"
 fi
+# The REALTIME ladder (stream counts, ascending; a failed step ends it) and chunk sizes.
+ladder=${LIPCART_BENCH_LADDER:-$ladder}
+chunks=${LIPCART_BENCH_CHUNKS:-$chunks}
 lateness_goal_ms=10
 
 work=$(mktemp -d)
@@ -50,7 +54,13 @@ rss_mb() { awk '/VmRSS/ {printf "%.0f", $2 / 1024}' "/proc/$1/status"; }
 median() { tr ' ' '\n' | sort -g | awk '{a[NR] = $1} END {print a[int((NR + 1) / 2)]}'; }
 
 load() {  # port, then load flags; prints the JSON report
-  "$client_bin" load --server "127.0.0.1:$1" --phones "$phones" --json "${@:2}" || true
+  # Exit 1 means calls failed (the report counts them); anything else is the tester failing.
+  local rc=0
+  "$client_bin" load --server "127.0.0.1:$1" --phones "$phones" --json "${@:2}" || rc=$?
+  if [ "$rc" -gt 1 ]; then
+    echo "bench-service: lipcart-client load ${*:2} exited with status $rc" >&2
+    touch "$work/client-failed"
+  fi
 }
 
 echo "# lipcart service benchmarks ($(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $phones)"
@@ -119,3 +129,7 @@ echo "|---|---|---|---|"
 printf '%s\n' "${summary[@]}"
 echo
 echo "idle RSS now: service $(rss_mb "$service_pid") MB, baseline $(rss_mb "$baseline_pid") MB"
+if [ -e "$work/client-failed" ]; then
+  echo "bench-service: the load tester failed in at least one run (above); figures are suspect" >&2
+  exit 1
+fi

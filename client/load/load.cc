@@ -131,8 +131,10 @@ class Runner {
     cv_.wait_until(lock, end_, [&] { return active_.empty(); });
     stopping_ = true;
     for (LoadCall* c : active_) c->Cancel();
-    // Cancellation always ends a call, so this wait is short; the calls point at *this.
-    cv_.wait(lock, [&] { return active_.empty(); });
+    // Cancellation always ends a call, so this wait is short. It also waits until every call
+    // object is deleted: one still being destroyed on a gRPC thread while the process exits
+    // would race gRPC's own teardown.
+    cv_.wait(lock, [&] { return active_.empty() && live_ == 0; });
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     report_.elapsed_s = elapsed;
     report_.concurrency = o_.concurrency;
@@ -170,6 +172,12 @@ class Runner {
     if (next) next->Start();
   }
 
+  // After a call's `delete this`: the last thing a call does with the runner.
+  void Released() {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (--live_ == 0) cv_.notify_all();
+  }
+
   const LoadOptions& options() const { return o_; }
 
  private:
@@ -179,6 +187,7 @@ class Runner {
                                                    : std::chrono::seconds(30));
     auto* call = new LoadCall(this, stubs_[slot % stubs_.size()].get(), request_, deadline);
     active_.insert(call);
+    ++live_;
     ++report_.calls_started;
     return call;
   }
@@ -191,6 +200,7 @@ class Runner {
   std::mutex mu_;
   std::condition_variable cv_;
   std::set<LoadCall*> active_;
+  int live_ = 0;  // call objects not yet deleted (active_ loses them just before)
   bool stopping_ = false;
   int next_slot_ = 0;
   LoadReport report_;
@@ -229,8 +239,10 @@ void LoadCall::OnReadDone(bool ok) {
 }
 
 void LoadCall::OnDone(const grpc::Status& status) {
-  runner_->Done(this, status);
+  Runner* runner = runner_;
+  runner->Done(this, status);
   delete this;
+  runner->Released();
 }
 
 }  // namespace
