@@ -35,7 +35,11 @@ class Parser {
   std::string Near() const {
     const std::string_view rest = s_.substr(pos_, 12);
     const size_t nl = rest.find('\n');
-    return "'" + std::string(rest.substr(0, nl)) + "'";
+    // Appending, not "'" + std::string(...), avoids GCC 12's false -Wrestrict warning.
+    std::string near = "'";
+    near += rest.substr(0, nl);
+    near += '\'';
+    return near;
   }
 
   void SkipSpace() {
