@@ -34,6 +34,12 @@ find_package(Eigen3 3.4 REQUIRED CONFIG)
 
 add_subdirectory(core)
 add_subdirectory(tools/refspeaker)
+# TTS adapters (espeak-ng library, Festival) and the video renderer used by `lipcart say`.
+foreach(dir tools/tts tools/render)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
 add_subdirectory(tools/lipcart)
 if(LIPCART_BUILD_SERVICE)
   add_subdirectory(proto)

@@ -11,6 +11,9 @@ packages=(
   clang-format openssl
   clang-14 libclang-rt-14-dev
   nginx python3-yaml
+  # TTS front ends, video and the browser viewer's test (docs/say.md, docs/viewer.md).
+  # Node.js and npm come with the machine (platform notes); Debian's npm conflicts with it.
+  espeak-ng libespeak-ng-dev festival festvox-kallpc16k ffmpeg chromium python3-numpy
 )
 
 missing=()

@@ -19,8 +19,15 @@ if(LIPCART_BUILD_BENCHMARKS)
 endif()
 
 # Service and client tests (they start servers in-process on loopback, port 0).
-foreach(suite server client)
+foreach(suite server client soak)
   if(LIPCART_BUILD_SERVICE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
+
+# TTS adapters and `lipcart say` (tools/tts), exports and the browser viewer (client/web).
+foreach(suite tts web)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
 endforeach()
