@@ -10,7 +10,7 @@ namespace {
 
 struct LoadArgs {
   LoadOptions options;
-  std::string phones, rate;
+  std::string phones, rate, half_close = "after-phones";
   bool json = false;
 };
 
@@ -22,6 +22,17 @@ int RunLoadCommand(LoadArgs& a) {
   }
   if (!a.rate.empty() && !ParseFrameRate(a.rate.c_str(), &a.options.rate)) {
     return Fail(Status(Code::kInvalidArgument, "--rate '" + a.rate + "' is not a frame rate"));
+  }
+  if (a.half_close == "after-phones") {
+    a.options.half_close = HalfClose::kAfterPhones;
+  } else if (a.half_close == "never") {
+    a.options.half_close = HalfClose::kNever;
+  } else if (a.half_close == "before-any-message") {
+    a.options.half_close = HalfClose::kBeforeAnyMessage;
+  } else {
+    return Fail(Status(
+        Code::kInvalidArgument,
+        "--half-close '" + a.half_close + "': expected after-phones, never or before-any-message"));
   }
   auto report = RunLoad(a.options);
   if (!report.ok()) {
@@ -62,6 +73,27 @@ void AddLoadCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0, 64));
   cmd->add_flag("--allow-remote", o.allow_remote, "Allow a non-loopback server");
   cmd->add_flag("--json", args->json, "Print the report as JSON");
+  // Misbehaving clients for soak and fault tests (tests/soak).
+  cmd->add_flag("--stream", o.stream, "AnimateStream calls (options and phones in one message)");
+  cmd->add_option("--half-close", args->half_close,
+                  "With --stream: after-phones, never, or before-any-message")
+      ->capture_default_str();
+  cmd->add_option("--read-fraction", o.read_fraction,
+                  "Read at this fraction of the frame rate (0 = as fast as frames come)")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--stop-reading-after", o.stop_reading_after,
+                  "Stop reading after this many chunks (0 = never)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--cancel-after", o.cancel_after_s,
+                  "Seconds after its start at which the client cancels each call (0 = never)")
+      ->check(CLI::Range(0.0, kMaxLoadDurationS));
+  cmd->add_option("--deadline", o.deadline_s,
+                  "Per-call deadline, s (0 = utterance + 10 s when paced, else 30 s)")
+      ->check(CLI::Range(0.0, kMaxLoadDurationS));
+  cmd->add_option("--max-calls", o.max_calls, "Calls to start in total (0 = keep restarting)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--window", o.window_s, "Report lateness per window of this many seconds")
+      ->check(CLI::Range(0.0, kMaxLoadDurationS));
   cmd->callback([args, exit_code] { *exit_code = RunLoadCommand(*args); });
 }
 

@@ -61,6 +61,19 @@ std::string FormatReportTable(const LoadReport& r) {
   if (r.paced) {
     row("lateness_p50_ms", "%.3f", r.lateness_p50_ms);
     row("lateness_p99_ms", "%.3f", r.lateness_p99_ms);
+    row("lateness_max_ms", "%.3f", r.lateness_max_ms);
+  }
+  if (r.calls_cancelled > 0) row("calls_cancelled", "%.0f", static_cast<double>(r.calls_cancelled));
+  if (!r.errors.empty()) {
+    row("failed_p50_ms", "%.3f", r.failed_p50_ms);
+    row("failed_p99_ms", "%.3f", r.failed_p99_ms);
+    row("failed_max_ms", "%.3f", r.failed_max_ms);
+  }
+  for (const LatenessWindow& w : r.windows) {
+    std::snprintf(line, sizeof line,
+                  "window %8.1f s        frames %lld, lateness p50 %.3f p99 %.3f max %.3f ms\n",
+                  w.start_s, static_cast<long long>(w.frames), w.p50_ms, w.p99_ms, w.max_ms);
+    out += line;
   }
   if (r.errors.empty()) out += "errors                 none\n";
   for (const auto& [code, n] : r.errors) {
@@ -72,20 +85,35 @@ std::string FormatReportTable(const LoadReport& r) {
 }
 
 std::string FormatReportJson(const LoadReport& r) {
-  char buf[1024];
+  char buf[1536];
   std::snprintf(buf, sizeof buf,
                 "{\"elapsed_s\": %.3f, \"concurrency\": %d, \"ramp_s\": %.3f, \"paced\": %s, "
                 "\"calls_started\": "
                 "%lld, \"calls_ok\": %lld, \"chunks\": %lld, \"frames\": %lld, \"bytes\": %lld, "
                 "\"frames_per_s\": %.1f, \"mb_per_s\": %.3f, \"ttff_p50_ms\": %.4f, "
                 "\"ttff_p95_ms\": %.4f, \"ttff_p99_ms\": %.4f, \"lateness_p50_ms\": %.4f, "
-                "\"lateness_p99_ms\": %.4f, \"errors\": {",
+                "\"lateness_p99_ms\": %.4f, \"lateness_max_ms\": %.4f, \"calls_cancelled\": %lld, "
+                "\"failed_p50_ms\": %.4f, \"failed_p99_ms\": %.4f, \"failed_max_ms\": %.4f, "
+                "\"windows\": [",
                 r.elapsed_s, r.concurrency, r.ramp_s, r.paced ? "true" : "false",
                 static_cast<long long>(r.calls_started), static_cast<long long>(r.calls_ok),
                 static_cast<long long>(r.chunks), static_cast<long long>(r.frames),
                 static_cast<long long>(r.bytes), r.frames_per_s, r.mb_per_s, r.ttff_p50_ms,
-                r.ttff_p95_ms, r.ttff_p99_ms, r.lateness_p50_ms, r.lateness_p99_ms);
+                r.ttff_p95_ms, r.ttff_p99_ms, r.lateness_p50_ms, r.lateness_p99_ms,
+                r.lateness_max_ms, static_cast<long long>(r.calls_cancelled), r.failed_p50_ms,
+                r.failed_p99_ms, r.failed_max_ms);
   std::string out = buf;
+  // Windows before errors: scripts read errors as the last field ("errors": {...}}).
+  for (size_t i = 0; i < r.windows.size(); ++i) {
+    const LatenessWindow& w = r.windows[i];
+    std::snprintf(buf, sizeof buf,
+                  "%s{\"start_s\": %.3f, \"frames\": %lld, \"p50_ms\": %.4f, \"p99_ms\": %.4f, "
+                  "\"max_ms\": %.4f}",
+                  i == 0 ? "" : ", ", w.start_s, static_cast<long long>(w.frames), w.p50_ms,
+                  w.p99_ms, w.max_ms);
+    out += buf;
+  }
+  out += "], \"errors\": {";
   bool first = true;
   for (const auto& [code, n] : r.errors) {
     out += (first ? "\"" : ", \"") + code + "\": " + std::to_string(n);
