@@ -62,6 +62,7 @@ void AnimateReactor::OnAlarm(bool ok) {
   if (finish_called_) return;
   finish_called_ = true;
   ctx_->metrics->CallFinished(grpc::StatusCode::CANCELLED);
+  slot_.Release();
   // The alarm is not a reaction: OnDone may delete `this` as soon as Finish is called, so
   // the lock must be released first.
   lock.unlock();
@@ -93,6 +94,7 @@ void AnimateReactor::FinishLocked(const grpc::Status& status) {
   if (finish_called_) return;
   finish_called_ = true;
   ctx_->metrics->CallFinished(status.error_code());
+  slot_.Release();  // before the status can reach the client (see StreamSlot::Release)
   Finish(status);
 }
 

@@ -116,6 +116,7 @@ bool AnimateStreamReactor::TakeFinishLocked(const grpc::Status& status) {
   if (finish_called_) return false;
   finish_called_ = true;
   ctx_->metrics->CallFinished(status.error_code());
+  slot_.Release();  // before the status can reach the client (see StreamSlot::Release)
   return true;
 }
 

@@ -13,8 +13,11 @@ StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
   ctx_->metrics->StreamStarted();
 }
 
-StreamSlot::~StreamSlot() {
+StreamSlot::~StreamSlot() { Release(); }
+
+void StreamSlot::Release() {
   if (!acquired_) return;
+  acquired_ = false;
   ctx_->active_streams.fetch_sub(1);
   ctx_->metrics->StreamEnded();
 }

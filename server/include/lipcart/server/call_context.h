@@ -34,6 +34,11 @@ class StreamSlot {
   StreamSlot(const StreamSlot&) = delete;
   StreamSlot& operator=(const StreamSlot&) = delete;
   bool acquired() const { return acquired_; }
+  // Gives the slot back (idempotent). Reactors call it when they call Finish: the client can
+  // see the status, and start its next call, before gRPC runs OnDone and deletes the reactor,
+  // so holding the slot until then refused a client that never had more calls open than the
+  // limit.
+  void Release();
 
  private:
   ServiceContext* ctx_;
