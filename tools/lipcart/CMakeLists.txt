@@ -1,4 +1,4 @@
-# The offline `lipcart` command-line tool: train, synth, inspect, corpus.
+# The offline `lipcart` command-line tool: train, synth, inspect, corpus, eval, say.
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 file(GLOB LIPCART_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(lipcart ${LIPCART_CLI_SOURCES})
@@ -6,3 +6,11 @@ target_include_directories(lipcart PRIVATE ${CLI11_INCLUDE_DIR})
 target_compile_definitions(lipcart PRIVATE LIPCART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lipcart PRIVATE lipcart::core lipcart::refspeaker lipcart_warnings)
 install(TARGETS lipcart RUNTIME DESTINATION bin)
+# `lipcart say`: the TTS adapters and the video renderer; the client for --server. client/ is
+# added after this directory, so the client is linked by target name (resolved when the
+# build is generated) rather than tested with if(TARGET).
+target_link_libraries(lipcart PRIVATE lipcart::tts lipcart::render)
+if(LIPCART_BUILD_SERVICE)
+  target_link_libraries(lipcart PRIVATE lipcart_client)
+  target_compile_definitions(lipcart PRIVATE LIPCART_HAVE_CLIENT=1)
+endif()

@@ -17,6 +17,7 @@ void AddSynthCommand(CLI::App& app, int* exit_code);
 void AddInspectCommand(CLI::App& app, int* exit_code);
 void AddCorpusCommand(CLI::App& app, int* exit_code);
 void AddEvalCommand(CLI::App& app, int* exit_code);
+void AddSayCommand(CLI::App& app, int* exit_code);
 
 // Prints "lipcart: <status>" to stderr and returns 1 (2 for bad input).
 int Fail(const Status& status);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   lipcart::cli::AddInspectCommand(app, &exit_code);
   lipcart::cli::AddCorpusCommand(app, &exit_code);
   lipcart::cli::AddEvalCommand(app, &exit_code);
+  lipcart::cli::AddSayCommand(app, &exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }
