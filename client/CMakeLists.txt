@@ -3,7 +3,8 @@ find_package(gRPC CONFIG REQUIRED)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 
 # lipcart_client: the public client API (include/lipcart/client/client.h).
-add_library(lipcart_client STATIC src/client.cc src/convert.cc src/health.cc src/session.cc)
+add_library(lipcart_client STATIC src/channel.cc src/client.cc src/convert.cc src/health.cc
+                                  src/session.cc)
 add_library(lipcart::client ALIAS lipcart_client)
 target_include_directories(lipcart_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

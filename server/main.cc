@@ -58,6 +58,18 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", o.tls_cert_path, "PEM certificate chain (with --tls-key: TLS)")
       ->envname("LIPCART_TLS_CERT");
   app.add_option("--tls-key", o.tls_key_path, "PEM private key")->envname("LIPCART_TLS_KEY");
+  app.add_option("--tls-client-ca", o.tls_client_ca_path,
+                 "PEM CA bundle: mutual TLS, clients must present a certificate it signed")
+      ->envname("LIPCART_TLS_CLIENT_CA");
+  app.add_option("--auth-tokens", o.auth_tokens_path,
+                 "file of bearer tokens, one per line (# comments): every call needs one (TLS)")
+      ->envname("LIPCART_AUTH_TOKENS");
+  app.add_flag("--auth-exempt-health", o.auth_exempt_health,
+               "with --auth-tokens: grpc.health.v1.Health needs no token (probes)")
+      ->envname("LIPCART_AUTH_EXEMPT_HEALTH");
+  app.add_flag("--auth-exempt-reflection", o.auth_exempt_reflection,
+               "with --auth-tokens: server reflection needs no token")
+      ->envname("LIPCART_AUTH_EXEMPT_REFLECTION");
   app.add_option("--metrics", o.metrics_address, "host:port for Prometheus /metrics (off if empty)")
       ->envname("LIPCART_METRICS");
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|critical|off")

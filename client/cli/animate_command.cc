@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "connection_flags.h"
 #include "lipcart/marker_track.h"
 #include "lipcart/trc.h"
 
@@ -14,7 +15,7 @@ namespace lipcart::client::cli {
 namespace {
 
 struct AnimateArgs {
-  std::string server = kDefaultServer;
+  ConnectionFlags connection;
   std::string phones, out, rate;
   bool int16 = false, stream = false;
   AnimateOptions options;
@@ -69,7 +70,7 @@ int RunAnimate(AnimateArgs& a) {
   a.options.encoding = a.int16 ? Encoding::kInt16 : Encoding::kFloat32;
   auto phones = ReadPhones(a.phones, a.input);
   if (!phones.ok()) return Fail(phones.status());
-  auto client = Client::Connect(a.server);
+  auto client = Connect(a.connection);
   if (!client.ok()) return Fail(client.status());
   auto frames =
       a.stream ? AnimateStreamed(*client, *phones, a.options) : client->Animate(*phones, a.options);
@@ -95,7 +96,7 @@ int RunAnimate(AnimateArgs& a) {
 void AddAnimateCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<AnimateArgs>();
   CLI::App* cmd = app.add_subcommand("animate", "Animate a timed phone file on the server");
-  cmd->add_option("--server", args->server, "Server address")->capture_default_str();
+  AddConnectionFlags(cmd, &args->connection);
   cmd->add_option("--phones", args->phones,
                   "Timed phones: .lab (HTK), .TextGrid, .pho (MBROLA), .json, .marks/.jsonl "
                   "(speech marks); docs/phone-input.md")

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "connection_flags.h"
 #include "lipcart/labels.h"
 
 namespace lipcart::client::cli {
@@ -30,12 +31,12 @@ Result<std::vector<TimedPhone>> ReadPhones(const std::string& path,
 namespace {
 
 struct InfoArgs {
-  std::string server = kDefaultServer;
+  ConnectionFlags connection;
   std::string model;
 };
 
 int RunInfo(const InfoArgs& a) {
-  auto client = Client::Connect(a.server);
+  auto client = Connect(a.connection);
   if (!client.ok()) return Fail(client.status());
   auto info = client->Info(a.model);
   if (!info.ok()) return Fail(info.status());
@@ -54,7 +55,7 @@ int RunInfo(const InfoArgs& a) {
 }
 
 int RunHealth(const InfoArgs& a) {
-  auto client = Client::Connect(a.server);
+  auto client = Connect(a.connection);
   if (!client.ok()) return Fail(client.status());
   auto status = client->Health(a.model);
   if (!status.ok()) {
@@ -70,7 +71,7 @@ int RunHealth(const InfoArgs& a) {
 void AddInfoCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand("info", "Describe the server's model");
-  cmd->add_option("--server", args->server, "Server address")->capture_default_str();
+  AddConnectionFlags(cmd, &args->connection);
   cmd->add_option("--model", args->model, "Model name (default: the server's default)");
   cmd->callback([args, exit_code] { *exit_code = RunInfo(*args); });
 }
@@ -79,7 +80,7 @@ void AddHealthCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd =
       app.add_subcommand("health", "grpc.health.v1 Check; exit 0 when SERVING, 1 otherwise");
-  cmd->add_option("--server", args->server, "Server address")->capture_default_str();
+  AddConnectionFlags(cmd, &args->connection);
   cmd->add_option("--service", args->model, "Service name (default: the whole server)");
   cmd->callback([args, exit_code] { *exit_code = RunHealth(*args); });
 }

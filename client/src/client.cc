@@ -5,6 +5,7 @@
 
 #include "client_impl.h"
 #include "convert.h"
+#include "lipcart/client/channel.h"
 
 namespace lipcart::client {
 
@@ -40,20 +41,12 @@ Result<Client> Client::Connect(std::string address, ClientOptions options) {
   if (options.default_deadline.count() <= 0) {
     return Status(Code::kInvalidArgument, "ClientOptions::default_deadline must be positive");
   }
-  std::shared_ptr<grpc::ChannelCredentials> creds;
-  if (options.use_tls) {
-    grpc::SslCredentialsOptions ssl;
-    ssl.pem_root_certs = options.tls_root_certs_pem;
-    creds = grpc::SslCredentials(ssl);
-  } else {
-    creds = grpc::InsecureChannelCredentials();
-  }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(options.max_receive_message_bytes);
+  auto channel = CreateChannel(address, options);
+  if (!channel.ok()) return channel.status();
   auto impl = std::make_shared<Impl>();
   impl->address = std::move(address);
   impl->options = options;
-  impl->channel = grpc::CreateCustomChannel(impl->address, creds, args);
+  impl->channel = std::move(channel).value();
   impl->stub = lipcart::v1::Animator::NewStub(impl->channel);
   if (options.connect_timeout.count() > 0 &&
       !impl->channel->WaitForConnected(std::chrono::system_clock::now() +

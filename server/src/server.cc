@@ -9,32 +9,74 @@
 #include <fstream>
 #include <sstream>
 
+#include "lipcart/server/auth.h"
+
 namespace lipcart::server {
 
 namespace {
 
-Result<std::string> ReadFile(const std::string& path, const char* what) {
+Result<std::string> ReadPemFile(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return IoError(std::string("cannot read the TLS ") + what + " file " + path);
   std::ostringstream ss;
   ss << in.rdbuf();
+  // gRPC's own error for a non-PEM file is a log line and a port that does not bind.
+  if (ss.str().find("-----BEGIN ") == std::string::npos) {
+    return InvalidArgumentError(std::string("the TLS ") + what + " file " + path +
+                                " holds no PEM block (-----BEGIN ...)");
+  }
   return ss.str();
 }
 
-Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Options& options) {
-  if (options.tls_cert_path.empty() && options.tls_key_path.empty()) {
+Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Options& options,
+                                                             Metrics* metrics) {
+  if (options.auth_tokens_path.empty() &&
+      (options.auth_exempt_health || options.auth_exempt_reflection)) {
+    return InvalidArgumentError(
+        "--auth-exempt-health/--auth-exempt-reflection only apply with --auth-tokens");
+  }
+  const bool tls = !options.tls_cert_path.empty() || !options.tls_key_path.empty();
+  if (!tls) {
+    if (!options.tls_client_ca_path.empty()) {
+      return InvalidArgumentError(
+          "--tls-client-ca (mutual TLS) needs TLS: give --tls-cert and --tls-key too");
+    }
+    if (!options.auth_tokens_path.empty()) {
+      return InvalidArgumentError(
+          "--auth-tokens needs TLS (--tls-cert and --tls-key): a bearer token sent in "
+          "plaintext can be read off the wire");
+    }
     return grpc::InsecureServerCredentials();
   }
   if (options.tls_cert_path.empty() || options.tls_key_path.empty()) {
     return InvalidArgumentError("TLS needs both a certificate and a key file");
   }
-  auto cert = ReadFile(options.tls_cert_path, "certificate");
+  auto cert = ReadPemFile(options.tls_cert_path, "certificate");
   if (!cert.ok()) return cert.status();
-  auto key = ReadFile(options.tls_key_path, "key");
+  auto key = ReadPemFile(options.tls_key_path, "key");
   if (!key.ok()) return key.status();
   grpc::SslServerCredentialsOptions ssl;
   ssl.pem_key_cert_pairs.push_back({*key, *cert});
-  return grpc::SslServerCredentials(ssl);
+  if (!options.tls_client_ca_path.empty()) {
+    auto ca = ReadPemFile(options.tls_client_ca_path, "client CA");
+    if (!ca.ok()) return ca.status();
+    ssl.pem_root_certs = *ca;
+    ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  auto credentials = grpc::SslServerCredentials(ssl);
+  if (!options.auth_tokens_path.empty()) {
+    std::vector<std::string> warnings;
+    auto tokens = ReadTokenFile(options.auth_tokens_path, &warnings);
+    if (!tokens.ok()) return tokens.status();
+    for (const auto& w : warnings) spdlog::warn("{}", w);
+    spdlog::info("bearer tokens required ({} accepted){}{}", tokens->size(),
+                 options.auth_exempt_health ? "; health exempt" : "",
+                 options.auth_exempt_reflection ? "; reflection exempt" : "");
+    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
+        std::move(tokens).value(),
+        AuthExemptions{options.auth_exempt_health, options.auth_exempt_reflection}, metrics));
+  }
+  return credentials;
 }
 
 }  // namespace
@@ -69,7 +111,7 @@ Status Server::Start() {
   if (!options_.metrics_address.empty()) {
     LIPCART_RETURN_IF_ERROR(metrics_.Expose(options_.metrics_address));
   }
-  auto credentials = Credentials(options_);
+  auto credentials = Credentials(options_, &metrics_);
   if (!credentials.ok()) return credentials.status();
 
   // Both are process-wide switches that must be set before any builder runs.
@@ -87,8 +129,11 @@ Status Server::Start() {
   }
   // Models are loaded before the server exists, so SERVING is true from the first call.
   server_->GetHealthCheckService()->SetServingStatus(true);
-  spdlog::info("lipcart-server listening on {} (port {}, {})", options_.listen_address, port_,
-               options_.tls_cert_path.empty() ? "plaintext" : "TLS");
+  const char* security = options_.tls_cert_path.empty()        ? "plaintext"
+                         : options_.tls_client_ca_path.empty() ? "TLS"
+                                                               : "mutual TLS";
+  spdlog::info("lipcart-server listening on {} (port {}, {}{})", options_.listen_address, port_,
+               security, options_.auth_tokens_path.empty() ? "" : ", bearer tokens");
   for (const auto& name : registry_.names()) {
     auto synth = registry_.Find(name);
     spdlog::info("model '{}'{}: {} markers, {} KLT dims, {}/{} Hz", name,

@@ -91,6 +91,17 @@ struct ClientOptions {
   // (empty = the system roots). Insecure (plaintext) otherwise.
   bool use_tls = false;
   std::string tls_root_certs_pem;
+  // Mutual TLS: this PEM certificate chain and private key are presented to the server (both
+  // or neither; needs use_tls).
+  std::string tls_client_cert_pem;
+  std::string tls_client_key_pem;
+  // The name the server's certificate must carry, instead of the address's host: for a
+  // server reached by IP or through a tunnel whose certificate names a DNS name. Empty = the
+  // host of the address. Needs use_tls.
+  std::string tls_server_name;
+  // Sent as `authorization: Bearer <token>` with every call (gRPC call credentials). Needs
+  // use_tls: Connect refuses to send a token in plaintext, where anyone on the path reads it.
+  std::string bearer_token;
   // Largest message accepted from the server (bytes); a 1000-frame float chunk is ~700 KB.
   int max_receive_message_bytes = 16 << 20;
   // How long Connect waits for the channel to be ready; 0 = do not wait (connect lazily,

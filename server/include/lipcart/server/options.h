@@ -33,6 +33,17 @@ struct Options {
   // PEM files; both set = TLS, both empty = plaintext.
   std::string tls_cert_path;
   std::string tls_key_path;
+  // PEM CA bundle; set = mutual TLS: every client must present a certificate signed by one of
+  // these CAs (verified, in its validity period) or the handshake fails. Needs TLS.
+  std::string tls_client_ca_path;
+  // Token file (server/include/lipcart/server/auth.h: one per line, # comments); set = every
+  // call needs `authorization: Bearer <token>` with one of them, else UNAUTHENTICATED.
+  // Needs TLS (gRPC 1.51 checks call metadata only on TLS ports, and a token in plaintext is
+  // readable on the wire).
+  std::string auth_tokens_path;
+  // With auth_tokens_path: grpc.health.v1.Health / server reflection need no token (probes).
+  bool auth_exempt_health = false;
+  bool auth_exempt_reflection = false;
   // host:port of the Prometheus /metrics endpoint; empty = no endpoint (metrics still count).
   std::string metrics_address;
   // spdlog level name: trace, debug, info, warn, error, critical, off.
