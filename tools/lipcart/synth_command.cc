@@ -1,4 +1,4 @@
-// `lipcart synth`: timed phones -> TRC or CSV frames, offline.
+// `lipcart synth`: timed phones -> frames in any export format (lipcart/track_file.h), offline.
 #include <cstdio>
 #include <filesystem>
 
@@ -7,7 +7,7 @@
 #include "lipcart/labels.h"
 #include "lipcart/model_io.h"
 #include "lipcart/synthesizer.h"
-#include "lipcart/trc.h"
+#include "lipcart/track_file.h"
 
 namespace lipcart::cli {
 namespace {
@@ -22,9 +22,8 @@ struct SynthArgs {
 int RunSynth(SynthArgs& a) {
   auto model = LoadModelOrDefault(a.model);
   if (!model.ok()) return Fail(model.status());
-  const std::string ext = std::filesystem::path(a.out).extension().string();
-  if (ext != ".trc" && ext != ".csv") {
-    return Fail(InvalidArgumentError("--out must end in .trc or .csv, got '" + a.out + "'"));
+  if (const Status st = CheckTrackFileExtension(a.out); !st.ok()) {
+    return Fail(st.WithContext("--out"));
   }
   if (!a.rate.empty()) {
     FrameRate r;
@@ -46,11 +45,16 @@ int RunSynth(SynthArgs& a) {
   if (!labels.ok()) return Fail(labels.status());
   auto phones = LabelsToPhones(*labels, model->phones, a.phones);
   if (!phones.ok()) return Fail(phones.status());
+  TrackFileOptions file_options;  // the phones go into .json tracks, for the viewer
+  for (const TimedPhone& p : *phones) {
+    file_options.phones.push_back(
+        {model->phones.name(p.phone), TicksToSeconds(p.start), TicksToSeconds(p.end)});
+  }
   auto synth =
       std::make_shared<const Synthesizer>(std::make_shared<const Model>(std::move(model).value()));
   auto track = SynthesizeTrack(synth, *phones, a.options);
   if (!track.ok()) return Fail(track.status().WithContext(a.phones));
-  const Status st = ext == ".trc" ? WriteTrcFile(*track, a.out) : WriteMarkerCsvFile(*track, a.out);
+  const Status st = WriteTrackFile(*track, a.out, file_options);
   if (!st.ok()) return Fail(st);
   std::printf("wrote %s: %d frames x %d markers at %.5f Hz\n", a.out.c_str(), track->num_frames(),
               track->num_markers(), track->rate_hz);
@@ -75,7 +79,7 @@ void AddSynthCommand(CLI::App& app, int* exit_code) {
                   "Speech marks: duration of the last phoneme (ms)")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 60000.0));
-  cmd->add_option("--out", args->out, "Output .trc or .csv")->required();
+  cmd->add_option("--out", args->out, "Output .trc, .csv, .json, .c3d, .gltf or .glb")->required();
   cmd->add_option("--rate", args->rate, "Output frame rate (default: the model's)");
   cmd->add_option("--interpolation", args->interpolation, "catmull-rom or linear")
       ->capture_default_str()
