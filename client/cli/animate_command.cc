@@ -1,5 +1,6 @@
-// `lipcart-client animate`: phones file -> server -> .trc/.csv written by core's writers,
-// with the same MarkerTrack as `lipcart synth` builds, so the files are byte-identical.
+// `lipcart-client animate`: phones file -> server -> any export format written by core's
+// WriteTrackFile (lipcart/track_file.h), with the same MarkerTrack as `lipcart synth` builds,
+// so the files are byte-identical.
 #include <Eigen/Core>
 #include <cstdio>
 #include <filesystem>
@@ -9,7 +10,8 @@
 #include "commands.h"
 #include "connection_flags.h"
 #include "lipcart/marker_track.h"
-#include "lipcart/trc.h"
+#include "lipcart/timing.h"
+#include "lipcart/track_file.h"
 
 namespace lipcart::client::cli {
 namespace {
@@ -55,10 +57,8 @@ Result<Frames> AnimateStreamed(const Client& client, const std::vector<TimedPhon
 }
 
 int RunAnimate(AnimateArgs& a) {
-  const std::string ext = std::filesystem::path(a.out).extension().string();
-  if (ext != ".trc" && ext != ".csv") {
-    return Fail(
-        Status(Code::kInvalidArgument, "--out must end in .trc or .csv, got '" + a.out + "'"));
+  if (const lipcart::Status st = CheckTrackFileExtension(a.out); !st.ok()) {
+    return Fail(Status(Code::kInvalidArgument, "--out: " + st.message()));
   }
   if (!a.rate.empty()) {
     FrameRate r;
@@ -83,8 +83,13 @@ int RunAnimate(AnimateArgs& a) {
   track.positions = Eigen::Map<const RowMajor>(frames->values.data(), frames->num_frames(),
                                                frames->values_per_frame)
                         .cast<double>();
-  const lipcart::Status st =
-      ext == ".trc" ? WriteTrcFile(track, a.out) : WriteMarkerCsvFile(track, a.out);
+  // The phones go into .json tracks, with the labels as read (the server normalises case and
+  // stress digits, so they can differ in case from `lipcart synth`'s .json).
+  TrackFileOptions file_options;
+  for (const auto& p : *phones) {
+    file_options.phones.push_back({p.name, TicksToSeconds(p.start), TicksToSeconds(p.end)});
+  }
+  const lipcart::Status st = WriteTrackFile(track, a.out, file_options);
   if (!st.ok()) return Fail(Status(Code::kUnknown, st.ToString()));
   std::printf("wrote %s: %d frames x %d markers at %.5f Hz\n", a.out.c_str(), track.num_frames(),
               track.num_markers(), track.rate_hz);
@@ -109,7 +114,7 @@ void AddAnimateCommand(CLI::App& app, int* exit_code) {
                   "Speech marks: duration of the last phoneme (ms)")
       ->capture_default_str()
       ->check(CLI::Range(0.001, 60000.0));
-  cmd->add_option("--out", args->out, "Output .trc or .csv")->required();
+  cmd->add_option("--out", args->out, "Output .trc, .csv, .json, .c3d, .gltf or .glb")->required();
   cmd->add_option("--model", args->options.model, "Model name (default: the server's default)");
   cmd->add_flag("--int16", args->int16, "Receive ENCODING_INT16 chunks (decoded; lossy)");
   cmd->add_option("--marker", args->options.markers, "Output only these markers (repeatable)");
