@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "connection_flags.h"
 #include "load.h"
 
 namespace lipcart::client::cli {
@@ -10,6 +11,7 @@ namespace {
 
 struct LoadArgs {
   LoadOptions options;
+  ConnectionFlags connection;
   std::string phones, rate, half_close = "after-phones";
   bool json = false;
 };
@@ -34,6 +36,10 @@ int RunLoadCommand(LoadArgs& a) {
         Code::kInvalidArgument,
         "--half-close '" + a.half_close + "': expected after-phones, never or before-any-message"));
   }
+  auto connection = MakeClientOptions(a.connection);
+  if (!connection.ok()) return Fail(connection.status());
+  a.options.server = a.connection.server;
+  a.options.connection = std::move(connection).value();
   auto report = RunLoad(a.options);
   if (!report.ok()) {
     Fail(report.status());
@@ -49,8 +55,7 @@ void AddLoadCommand(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<LoadArgs>();
   LoadOptions& o = args->options;
   CLI::App* cmd = app.add_subcommand("load", "Concurrent Animate calls for a fixed time");
-  cmd->add_option("--server", o.server, "Server address (loopback unless --allow-remote)")
-      ->capture_default_str();
+  AddConnectionFlags(cmd, &args->connection, "Server address (loopback unless --allow-remote)");
   cmd->add_option("--concurrency", o.concurrency, "Calls open at once")
       ->capture_default_str()
       ->check(CLI::Range(1, kMaxLoadConcurrency));
@@ -92,6 +97,8 @@ void AddLoadCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(0.0, kMaxLoadDurationS));
   cmd->add_option("--max-calls", o.max_calls, "Calls to start in total (0 = keep restarting)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--connect-first", o.connect_first,
+                "Connect every channel (up to 5 s) before the first call");
   cmd->add_option("--window", o.window_s, "Report lateness per window of this many seconds")
       ->check(CLI::Range(0.0, kMaxLoadDurationS));
   cmd->callback([args, exit_code] { *exit_code = RunLoadCommand(*args); });

@@ -20,6 +20,7 @@
 #include <type_traits>
 
 #include "../src/convert.h"
+#include "lipcart/client/channel.h"
 #include "lipcart/v1/lipcart.grpc.pb.h"
 #include "timers.h"
 
@@ -459,13 +460,22 @@ Result<LoadReport> RunLoad(const LoadOptions& o) {
   }
   const int channels = o.channels > 0 ? o.channels : std::clamp((o.concurrency + 99) / 100, 1, 16);
   std::vector<std::unique_ptr<lipcart::v1::Animator::Stub>> stubs;
+  std::vector<std::shared_ptr<grpc::Channel>> channels_for_connect;
   for (int i = 0; i < channels; ++i) {
     grpc::ChannelArguments args;
     // A distinct argument per channel gives each its own TCP connection.
     args.SetInt("lipcart.load_channel", i);
     args.SetMaxReceiveMessageSize(16 << 20);
-    stubs.push_back(lipcart::v1::Animator::NewStub(
-        grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args)));
+    auto channel = CreateChannel(o.server, o.connection, args);
+    if (!channel.ok()) return channel.status();
+    stubs.push_back(lipcart::v1::Animator::NewStub(*channel));
+    if (o.connect_first) channels_for_connect.push_back(*channel);
+  }
+  if (o.connect_first) {
+    const auto deadline = std::chrono::system_clock::now() + std::chrono::seconds(5);
+    // A channel that does not connect in time is not an error here: its calls then fail
+    // (UNAVAILABLE) and are counted.
+    for (auto& channel : channels_for_connect) (void)channel->WaitForConnected(deadline);
   }
   Runner runner(o, std::move(stubs));
   return runner.Run();

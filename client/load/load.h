@@ -25,6 +25,9 @@ enum class HalfClose {
 
 struct LoadOptions {
   std::string server = "127.0.0.1:50051";
+  // TLS, client certificate and bearer token of the calls (lipcart/client/channel.h); its
+  // deadline and connect timeout are not used here.
+  ClientOptions connection;
   int concurrency = 1;     // calls open at once, 1..kMaxLoadConcurrency
   double duration_s = 10;  // seconds of load, (0, kMaxLoadDurationS]; open calls are then cancelled
   bool paced = false;      // PACING_REALTIME: also measure per-frame lateness
@@ -68,6 +71,9 @@ struct LoadOptions {
   // Lateness percentiles per window of this many seconds of the run (0 = none), by the
   // frame's arrival time; shows a burst's effect in the same run. At most 3600 windows.
   double window_s = 0;
+  // Wait (up to 5 s) for every channel to connect before the first call, so that call
+  // latencies exclude TCP and HTTP/2 setup: how fast a refusal comes back, not a connect.
+  bool connect_first = false;
 };
 
 // Per-window lateness (paced only).
