@@ -9,6 +9,7 @@ target_link_libraries(lipcart_server_tests PRIVATE lipcart::server lipcart::clie
 # server_binary_test.cc runs the real executable on the bundled default model.
 target_compile_definitions(lipcart_server_tests PRIVATE
   LIPCART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LIPCART_SERVER_BIN="$<TARGET_FILE:lipcart-server>")
-add_dependencies(lipcart_server_tests lipcart-server)
+  LIPCART_SERVER_BIN="$<TARGET_FILE:lipcart-server>"
+  LIPCART_CLIENT_BIN="$<TARGET_FILE:lipcart-client>")
+add_dependencies(lipcart_server_tests lipcart-server lipcart-client)
 gtest_discover_tests(lipcart_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -9,23 +9,19 @@
 #include <sstream>
 #include <string>
 
+#include "test_pki.h"
 #include "test_server.h"
 
 namespace lipcart::server {
 namespace {
 
 using testing::HelloWorld;
+using testing::ReadText;
 using testing::SmallSynthesizer;
 using testing::StartTestServer;
+using testing::TestPki;
 using testing::ToClientPhones;
 namespace fs = std::filesystem;
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // A temporary directory holding cert.pem and key.pem for CN/SAN localhost; removed with it.
 class TlsFiles {
@@ -141,6 +137,183 @@ TEST(ServerTls, ACertificateWithoutAKeyIsRejectedAtStart) {
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().message().find("missing-key.pem"), std::string::npos)
       << missing.status().ToString();
+}
+
+// One PKI for every test below (openssl takes ~0.5 s to make it).
+const TestPki& Pki() {
+  static const TestPki pki;
+  return pki;
+}
+
+Options MutualTlsOptions() {
+  Options options;
+  options.tls_cert_path = Pki().cert("server").string();
+  options.tls_key_path = Pki().key("server").string();
+  options.tls_client_ca_path = Pki().cert("client-ca").string();
+  return options;
+}
+
+// A TLS client trusting server-ca, presenting `client_cert` ("" = no certificate).
+client::Result<client::Client> TlsClient(int port, const std::string& client_cert) {
+  client::ClientOptions o;
+  o.use_tls = true;
+  o.tls_root_certs_pem = Pki().CertPem("server-ca");
+  if (!client_cert.empty()) {
+    o.tls_client_cert_pem = Pki().CertPem(client_cert);
+    o.tls_client_key_pem = Pki().KeyPem(client_cert);
+  }
+  o.default_deadline = std::chrono::seconds(10);
+  return client::Client::Connect("127.0.0.1:" + std::to_string(port), o);
+}
+
+// Whether GetModelInfo over a fresh connection with `client_cert` works: the server still
+// serves the good client after each refusal.
+void ExpectServesAValidClient(int port) {
+  auto good = TlsClient(port, "client");
+  ASSERT_TRUE(good.ok()) << good.status().ToString();
+  auto info = good->Info();
+  EXPECT_TRUE(info.ok()) << info.status().ToString();
+}
+
+TEST(MutualTls, AClientCertificateFromTheClientCaIsAcceptedForEveryMethod) {
+  ASSERT_EQ(Pki().error(), "");
+  auto server = StartTestServer(MutualTlsOptions());
+  ASSERT_NE(server.server, nullptr);
+  auto c = TlsClient(server.server->port(), "client");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  auto info = c->Info();
+  ASSERT_TRUE(info.ok()) << info.status().ToString();
+  EXPECT_EQ(info->name, "small");
+  const auto phones =
+      ToClientPhones(SmallSynthesizer()->model(), HelloWorld(SmallSynthesizer()->model(), 1));
+  auto frames = c->Animate(phones);
+  ASSERT_TRUE(frames.ok()) << frames.status().ToString();
+  EXPECT_GT(frames->num_frames(), 0);
+  auto health = c->Health();
+  ASSERT_TRUE(health.ok()) << health.status().ToString();
+  EXPECT_EQ(*health, "SERVING");
+}
+
+TEST(MutualTls, NoUnknownOrExpiredClientCertificateGetsThroughAndTheServerKeepsServing) {
+  ASSERT_EQ(Pki().error(), "");
+  auto server = StartTestServer(MutualTlsOptions());
+  ASSERT_NE(server.server, nullptr);
+  const int port = server.server->port();
+  // No certificate, one from a CA the server does not trust, one past its validity: each
+  // handshake fails, which a client sees as UNAVAILABLE (the call never reaches the server).
+  for (const std::string cert : {"", "other-client", "expired-client"}) {
+    SCOPED_TRACE("client certificate '" + cert + "'");
+    auto c = TlsClient(port, cert);
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
+    auto info = c->Info();
+    ASSERT_FALSE(info.ok());
+    EXPECT_EQ(info.status().code(), client::Code::kUnavailable) << info.status().ToString();
+    ExpectServesAValidClient(port);
+  }
+  // A plaintext client fails the same way.
+  client::ClientOptions plain;
+  plain.default_deadline = std::chrono::seconds(10);
+  auto p = client::Client::Connect("127.0.0.1:" + std::to_string(port), plain);
+  ASSERT_TRUE(p.ok());
+  EXPECT_EQ(p->Info().status().code(), client::Code::kUnavailable);
+  ExpectServesAValidClient(port);
+}
+
+TEST(ServerTls, AnExpiredServerCertificateIsRejectedByTheClient) {
+  ASSERT_EQ(Pki().error(), "");
+  Options options;
+  options.tls_cert_path = Pki().cert("expired-server").string();
+  options.tls_key_path = Pki().key("expired-server").string();
+  auto server = StartTestServer(options);
+  ASSERT_NE(server.server, nullptr);
+  auto c = TlsClient(server.server->port(), "");
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  auto info = c->Info();
+  ASSERT_FALSE(info.ok());
+  EXPECT_EQ(info.status().code(), client::Code::kUnavailable) << info.status().ToString();
+
+  // The same names from a certificate in its validity period are fine: the dates are what
+  // failed, not the chain or the names.
+  Options valid;
+  valid.tls_cert_path = Pki().cert("server").string();
+  valid.tls_key_path = Pki().key("server").string();
+  auto good_server = StartTestServer(valid);
+  ASSERT_NE(good_server.server, nullptr);
+  auto good = TlsClient(good_server.server->port(), "");
+  ASSERT_TRUE(good.ok());
+  auto good_info = good->Info();
+  EXPECT_TRUE(good_info.ok()) << good_info.status().ToString();
+}
+
+TEST(ServerTls, TheServerNameOverrideChecksTheCertificateAgainstAnotherName) {
+  ASSERT_EQ(Pki().error(), "");
+  Options options;
+  options.tls_cert_path = Pki().cert("server").string();
+  options.tls_key_path = Pki().key("server").string();
+  auto server = StartTestServer(options);
+  ASSERT_NE(server.server, nullptr);
+  client::ClientOptions o;
+  o.use_tls = true;
+  o.tls_root_certs_pem = Pki().CertPem("server-ca");
+  o.default_deadline = std::chrono::seconds(10);
+  const std::string address = "127.0.0.1:" + std::to_string(server.server->port());
+  o.tls_server_name = "localhost";  // in the certificate
+  auto named = client::Client::Connect(address, o);
+  ASSERT_TRUE(named.ok());
+  auto info = named->Info();
+  EXPECT_TRUE(info.ok()) << info.status().ToString();
+  o.tls_server_name = "not-the-server.example";  // not in it
+  auto misnamed = client::Client::Connect(address, o);
+  ASSERT_TRUE(misnamed.ok());
+  EXPECT_EQ(misnamed->Info().status().code(), client::Code::kUnavailable);
+}
+
+TEST(MutualTls, AClientCaWithoutTlsOrANonPemFileIsRejectedAtStart) {
+  ASSERT_EQ(Pki().error(), "");
+  ModelRegistry registry;
+  ASSERT_TRUE(registry.Add("small", SmallSynthesizer()).ok());
+  Options options;
+  options.listen_address = "127.0.0.1:0";
+  options.log_level = "warn";
+  options.tls_client_ca_path = Pki().cert("client-ca").string();
+  auto server = Server::BuildAndStart(options, std::move(registry));
+  ASSERT_FALSE(server.ok());
+  EXPECT_EQ(server.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(server.status().message().find("--tls-client-ca"), std::string::npos)
+      << server.status().ToString();
+
+  ModelRegistry registry2;
+  ASSERT_TRUE(registry2.Add("small", SmallSynthesizer()).ok());
+  Options not_pem = MutualTlsOptions();
+  not_pem.tls_client_ca_path = Pki().WriteFile("not-a-ca.txt", "hello\n").string();
+  auto bad = Server::BuildAndStart(not_pem, std::move(registry2));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("not-a-ca.txt holds no PEM block"), std::string::npos)
+      << bad.status().ToString();
+}
+
+TEST(ClientTls, InconsistentTlsOptionsAreRefusedByConnect) {
+  ASSERT_EQ(Pki().error(), "");
+  client::ClientOptions token_in_plaintext;
+  token_in_plaintext.bearer_token = "0123456789abcdef0123";
+  auto a = client::Client::Connect("127.0.0.1:1", token_in_plaintext);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.status().code(), client::Code::kInvalidArgument);
+  EXPECT_NE(a.status().message().find("plaintext"), std::string::npos) << a.status().ToString();
+  EXPECT_EQ(a.status().message().find("0123456789abcdef0123"), std::string::npos);
+
+  client::ClientOptions cert_without_key;
+  cert_without_key.use_tls = true;
+  cert_without_key.tls_client_cert_pem = Pki().CertPem("client");
+  auto b = client::Client::Connect("127.0.0.1:1", cert_without_key);
+  ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.status().code(), client::Code::kInvalidArgument);
+
+  client::ClientOptions roots_without_tls;
+  roots_without_tls.tls_root_certs_pem = Pki().CertPem("server-ca");
+  EXPECT_EQ(client::Client::Connect("127.0.0.1:1", roots_without_tls).status().code(),
+            client::Code::kInvalidArgument);
 }
 
 }  // namespace
