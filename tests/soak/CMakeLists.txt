@@ -1,0 +1,23 @@
+# Soak, overload and client-fault tests (tests/soak/*.sh) against the real lipcart-server on
+# loopback, driven by lipcart-client load. CI runs short versions; the long runs and their
+# figures are in docs/reliability.md ("Soak and overload"). The overload margin is 20 ms here,
+# not the full run's 5 ms: CI machines are shared, and 4 s phases are short.
+set(LIPCART_SOAK_ENV "LIPCART_SERVER_BIN=$<TARGET_FILE:lipcart-server>"
+                     "LIPCART_CLIENT_BIN=$<TARGET_FILE:lipcart-client>")
+
+add_test(NAME Soak.HundredRealtimeStreamsFor40sFailNothingGrowNoRssAndLeakNoStreams
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/soak.sh --streams 100 --seconds 40)
+add_test(NAME Overload.CallsPastTheLimitAreRefusedAtOnceAndOpenStreamsKeepTheirLateness
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/overload.sh --limit 100 --phase 4
+                 --margin-ms 20)
+set(LIPCART_SOAK_TESTS Soak.HundredRealtimeStreamsFor40sFailNothingGrowNoRssAndLeakNoStreams
+                       Overload.CallsPastTheLimitAreRefusedAtOnceAndOpenStreamsKeepTheirLateness)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh)
+  add_test(NAME Faults.KilledHalfClosedAndDeadlineStormClientsLeaveTheServerHealthyWithNoStreams
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh --quick)
+  list(APPEND LIPCART_SOAK_TESTS
+       Faults.KilledHalfClosedAndDeadlineStormClientsLeaveTheServerHealthyWithNoStreams)
+endif()
+# RUN_SERIAL: each measures lateness and RSS, which other tests' CPU use would distort.
+set_tests_properties(${LIPCART_SOAK_TESTS} PROPERTIES ENVIRONMENT "${LIPCART_SOAK_ENV}"
+                     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 120 RUN_SERIAL TRUE)
