@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The C3D and glTF exports of one `lipcart synth` run, checked by independent Python readers
+# (tests/web/read_c3d.py, tests/web/check_gltf.py) against the .trc/.csv of the same run.
+# Also checks that read_c3d.py catches a single changed coordinate, so a pass means something.
+# Usage: exports_test.sh LIPCART SOURCE_DIR PYTHON3
+set -euo pipefail
+lipcart=$1 src=$2 py=$3
+work=$(mktemp -d /tmp/lipcart-exports-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+for lab in "$src/models/samples/hello_world.lab" "$src/tests/web/mab.lab"; do
+  stem=$(basename "$lab" .lab)
+  for ext in trc csv c3d gltf glb; do
+    "$lipcart" synth --phones "$lab" --out "$work/$stem.$ext" >/dev/null
+  done
+  "$py" "$src/tests/web/read_c3d.py" "$work/$stem.c3d" --csv "$work/$stem.csv" --trc "$work/$stem.trc"
+  for ext in gltf glb; do
+    "$py" "$src/tests/web/check_gltf.py" "$work/$stem.$ext" --csv "$work/$stem.csv"
+  done
+done
+# One coordinate of frame 3 moved by 0.01 mm: the reader must report a mismatch.
+"$py" - "$work/mab.c3d" "$work/bad.c3d" <<'PY'
+import struct, sys
+data = bytearray(open(sys.argv[1], "rb").read())
+(start,) = struct.unpack_from("<H", data, 16)
+at = (start - 1) * 512 + 3 * 58 * 16 + 5 * 16 + 4
+struct.pack_into("<f", data, at, struct.unpack_from("<f", data, at)[0] + 0.01)
+open(sys.argv[2], "wb").write(data)
+PY
+if "$py" "$src/tests/web/read_c3d.py" "$work/bad.c3d" --csv "$work/mab.csv" 2>/dev/null; then
+  echo "FAIL: read_c3d.py accepted a C3D with a changed coordinate" >&2
+  exit 1
+fi
+echo "exports_test: C3D, glTF and GLB match the TRC/CSV; a changed coordinate is caught"
