@@ -8,10 +8,12 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <regex>
 #include <string>
 
+#include "http_get.h"
 #include "lipcart/client/channel.h"
 #include "subprocess.h"
 #include "test_pki.h"
@@ -233,9 +235,14 @@ grpc::Status ListServices(int port, const std::string& token, std::string* reply
 
 TEST(BearerAuth, EveryMethodNeedsAnAcceptedTokenAndRefusalsDoNotStopTheServer) {
   ASSERT_EQ(Pki().error(), "");
-  auto server = StartTestServer(AuthOptions(false, false));
+  Options options = AuthOptions(false, false);
+  options.metrics_address = "127.0.0.1:0";
+  auto server = StartTestServer(options);
   ASSERT_NE(server.server, nullptr);
   const int port = server.server->port();
+  const std::string kRefused = "lipcart_calls_finished_total{code=\"UNAUTHENTICATED\"}";
+  const double refused_before = testing::PrometheusSample(
+      testing::HttpGet(server.server->metrics_port(), "/metrics"), kRefused);
   const auto good = TlsClient(port, kGood);
   for (const auto& token : {std::string(), kWrong, std::string("x")}) {
     SCOPED_TRACE("token '" + token + "'");
@@ -263,6 +270,10 @@ TEST(BearerAuth, EveryMethodNeedsAnAcceptedTokenAndRefusalsDoNotStopTheServer) {
   std::string reply;
   EXPECT_TRUE(ListServices(port, kGood, &reply).ok());
   EXPECT_NE(reply.find("lipcart.v1.Animator"), std::string::npos);
+  // Every refusal above is counted: 3 tokens x (3 Animator calls + health + reflection).
+  const double refused_after = testing::PrometheusSample(
+      testing::HttpGet(server.server->metrics_port(), "/metrics"), kRefused);
+  EXPECT_EQ(refused_after - (std::isnan(refused_before) ? 0 : refused_before), 15.0);
 }
 
 TEST(BearerAuth, HealthAndReflectionNeedNoTokenOnlyWhenExempted) {
