@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The C3D and glTF exports of one `lipcart synth` run, checked by independent Python readers
-# (tests/web/read_c3d.py, tests/web/check_gltf.py) against the .trc/.csv of the same run.
+# (tests/web/read_c3d.py, tests/web/check_gltf.py) and, for glTF, by three.js's GLTFLoader in
+# Node (tests/web/gltf_three_check.mjs; needs client/web/node_modules, from install-deps)
+# against the .trc/.csv of the same run.
 # Also checks that read_c3d.py catches a single changed coordinate, so a pass means something.
 # Usage: exports_test.sh LIPCART SOURCE_DIR PYTHON3
 set -euo pipefail
@@ -15,6 +17,15 @@ for lab in "$src/models/samples/hello_world.lab" "$src/tests/web/mab.lab"; do
   "$py" "$src/tests/web/read_c3d.py" "$work/$stem.c3d" --csv "$work/$stem.csv" --trc "$work/$stem.trc"
   for ext in gltf glb; do
     "$py" "$src/tests/web/check_gltf.py" "$work/$stem.$ext" --csv "$work/$stem.csv"
+    if command -v node >/dev/null && [ -d "$src/client/web/node_modules/three" ]; then
+      node "$src/tests/web/gltf_three_check.mjs" "$src/client/web" "$work/$stem.$ext" \
+        "$work/$stem.csv"
+    elif [ -n "${CI:-}" ]; then
+      echo "FAIL: node or client/web/node_modules missing (deploy/install-deps.sh)" >&2
+      exit 1
+    else
+      echo "exports_test: three.js check skipped (no node or client/web/node_modules)"
+    fi
   done
 done
 # One coordinate of frame 3 moved by 0.01 mm: the reader must report a mismatch.
