@@ -148,14 +148,10 @@ void ExcludeExpressions(const std::vector<ExpressionStretch>& stretches, double 
 Result<std::vector<LabelledSpan>> ParseExpressionSpans(std::string_view text,
                                                        std::string_view source) {
   std::vector<LabelledSpan> out;
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
+  text::LineReader lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
     const std::vector<std::string_view> f = text::SplitBlanks(line);
     if (f.empty() || f[0].front() == '#') continue;
     LabelledSpan s;

@@ -1,6 +1,7 @@
 // HTK label files (`start end label [score ...]`, 100 ns units), read strictly: the
 // synthesizer assumes segments tile the utterance, so gaps and overlaps are errors here
 // rather than surprises later.
+#include <algorithm>
 #include <charconv>
 #include <cinttypes>
 #include <cstdint>
@@ -69,16 +70,12 @@ Status CheckFollows(const LabelSegment& prev, const LabelSegment& seg, std::stri
 }  // namespace
 
 Result<std::vector<LabelSegment>> ParseHtkLabels(std::string_view text, std::string_view source) {
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   std::vector<LabelSegment> segments;
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
+  text::LineReader lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
 
     const std::vector<std::string_view> fields = SplitBlanks(line);
     if (fields.empty() || fields[0].front() == '#') continue;  // blank or comment
@@ -102,7 +99,7 @@ Result<std::vector<LabelSegment>> ParseHtkLabels(std::string_view text, std::str
     segments.push_back(std::move(seg));
   }
   if (segments.empty()) {
-    return Error(source, line_no == 0 ? 1 : line_no, "no label segments (empty label file)");
+    return Error(source, std::max(lines.line_no(), 1), "no label segments (empty label file)");
   }
   return segments;
 }

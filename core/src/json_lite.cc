@@ -300,7 +300,7 @@ const char* TypeName(Value::Type type) {
 }
 
 Result<Value> Parse(std::string_view text, std::string_view source, int first_line) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   Value v;
   Parser p(text, source, first_line);
   LIPCART_RETURN_IF_ERROR(p.Document(&v));

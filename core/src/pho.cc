@@ -1,5 +1,6 @@
 // MBROLA .pho reader and writer. Durations are relative, so the reader accumulates them in
 // 100 ns ticks (rounded per phone: a sum of ms values then stays exact for ms inputs).
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -48,17 +49,13 @@ Status CheckPitch(const std::vector<std::string_view>& fields, std::string_view 
 }  // namespace
 
 Result<std::vector<LabelSegment>> ParsePho(std::string_view text, std::string_view source) {
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   std::vector<LabelSegment> segments;
   Ticks t = 0;
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
+  text::LineReader lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
     if (const size_t c = line.find(';'); c != std::string_view::npos) line = line.substr(0, c);
     const std::vector<std::string_view> fields = text::SplitBlanks(line);
     if (fields.empty() || (fields.size() == 1 && fields[0] == "#")) continue;
@@ -94,7 +91,7 @@ Result<std::vector<LabelSegment>> ParsePho(std::string_view text, std::string_vi
     t += d;
   }
   if (segments.empty()) {
-    return Error(source, line_no == 0 ? 1 : line_no, "no phones (empty .pho file)");
+    return Error(source, std::max(lines.line_no(), 1), "no phones (empty .pho file)");
   }
   return segments;
 }

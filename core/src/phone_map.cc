@@ -60,15 +60,10 @@ Result<PhoneMap> PhoneMap::Parse(std::string_view text, std::string_view name,
   PhoneMap map;
   map.name_ = std::string(name);
   map.source_ = std::string(source);
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  text::LineReader lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
     if (line.substr(0, 2) == "#!") {
       const std::string directive(text::Trim(line.substr(2)));
       if (directive == "fold-case") {
@@ -112,7 +107,8 @@ Result<PhoneMap> PhoneMap::Parse(std::string_view text, std::string_view name,
     }
     map.entries_.emplace(key, std::move(entry));
   }
-  if (map.entries_.empty()) return Error(source, std::max(line_no, 1), "phone map has no entries");
+  if (map.entries_.empty())
+    return Error(source, std::max(lines.line_no(), 1), "phone map has no entries");
   return map;
 }
 

@@ -119,14 +119,11 @@ Result<QuestionSet> ParseHtkQuestions(std::string_view text, std::string_view so
                                       const PhoneSet& phones) {
   QuestionSet out;
   std::set<std::string> names;
-  int line_no = 0;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    const size_t eol = text.find('\n', pos);
-    std::string_view line =
-        Trim(text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos));
-    pos = eol == std::string_view::npos ? text.size() + 1 : eol + 1;
-    ++line_no;
+  text::LineReader lines(text);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
+    line = Trim(line);
     if (line.empty() || line.front() == '#') continue;
     const std::string where = std::string(source) + ":" + std::to_string(line_no) + ": ";
     if (line.substr(0, 2) != "QS") {

@@ -84,18 +84,14 @@ Result<std::vector<LabelSegment>> ParseSpeechMarks(std::string_view text, std::s
     return InvalidArgumentError("last phone duration must be positive, got " +
                                 phone_input::Ms(options.last_phone_ms));
   }
-  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   std::vector<Mark> phonemes, visemes;
-  int line_no = 0;
-  size_t pos = 0;
+  text::LineReader lines(text);
   int64_t last_ms = -1;
   int last_line = 0;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    const std::string_view line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const int line_no = lines.line_no();
     if (text::Trim(line).empty()) continue;
     LIPCART_ASSIGN_OR_RETURN(const Value v, json::Parse(line, source, line_no));
     LIPCART_ASSIGN_OR_RETURN(Mark m, ReadMark(v, source));
@@ -114,7 +110,7 @@ Result<std::vector<LabelSegment>> ParseSpeechMarks(std::string_view text, std::s
       visemes.push_back(std::move(m));
     }
   }
-  if (line_no == 0 || last_line == 0) return Error(source, 1, "no speech marks (empty file)");
+  if (last_line == 0) return Error(source, 1, "no speech marks (empty file)");
   const std::vector<Mark>& marks = phonemes.empty() ? visemes : phonemes;
   if (marks.empty()) {
     return Error(source, last_line, "no phoneme or viseme marks, so no phone timing");

@@ -1,5 +1,5 @@
 // Small text helpers shared by the line-oriented parsers (TRC, HTK labels, TextGrid, HTK
-// questions). Internal to lipcart_core.
+// questions, .pho, phone maps, speech marks, expression spans). Internal to lipcart_core.
 #pragma once
 
 #include <string>
@@ -30,6 +30,37 @@ inline std::vector<std::string_view> SplitBlanks(std::string_view line) {
   }
   return out;
 }
+
+// Drops a leading UTF-8 byte-order mark (editors on Windows write one).
+inline std::string_view StripBom(std::string_view s) {
+  if (s.substr(0, 3) == "\xEF\xBB\xBF") s.remove_prefix(3);
+  return s;
+}
+
+// The lines of a text, numbered from 1, without their '\n' or a '\r' before it (CRLF files).
+// A final line without '\n' counts; an empty text has no lines.
+class LineReader {
+ public:
+  explicit LineReader(std::string_view text) : text_(text) {}
+
+  bool Next(std::string_view* line) {
+    if (pos_ >= text_.size()) return false;
+    size_t end = text_.find('\n', pos_);
+    if (end == std::string_view::npos) end = text_.size();
+    *line = text_.substr(pos_, end - pos_);
+    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+    pos_ = end + 1;
+    ++line_no_;
+    return true;
+  }
+  // The number of the line Next returned last (0 before the first).
+  int line_no() const { return line_no_; }
+
+ private:
+  std::string_view text_;
+  size_t pos_ = 0;
+  int line_no_ = 0;
+};
 
 // InvalidArgument "<source>:<line>: <what>".
 inline Status LineError(std::string_view source, int line, const std::string& what) {

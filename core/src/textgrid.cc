@@ -333,7 +333,7 @@ Result<std::vector<LabelSegment>> ParseTextGrid(std::string_view text, std::stri
     return Error(source, 1,
                  "UTF-16 TextGrid without a byte-order mark is not supported; save as UTF-8");
   }
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     return Error(source, 1, "empty file");
   }

@@ -31,27 +31,7 @@ Status Error(std::string_view source, int line, const std::string& what) {
 
 constexpr char kAxisNames[3] = {'x', 'y', 'z'};
 
-// Lines split on '\n' with a trailing '\r' removed, numbered from 1.
-class LineReader {
- public:
-  explicit LineReader(std::string_view text) : text_(text) {}
-  bool Next(std::string_view* line) {
-    if (pos_ >= text_.size()) return false;
-    size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    *line = text_.substr(pos_, end - pos_);
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    pos_ = end + 1;
-    ++line_number_;
-    return true;
-  }
-  int line_number() const { return line_number_; }
-
- private:
-  std::string_view text_;
-  size_t pos_ = 0;
-  int line_number_ = 0;
-};
+using text::LineReader;
 
 // Fields separated by single tabs; empty fields are kept (the marker-name line needs them).
 std::vector<std::string_view> SplitTabs(std::string_view line) {
@@ -196,7 +176,7 @@ Status ParseNameLine(std::string_view line, std::string_view source, TrcHeader* 
 }  // namespace
 
 Result<MarkerTrack> ParseTrc(std::string_view text, std::string_view source) {
-  if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  text = text::StripBom(text);
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     return Error(source, 1, "empty file");
   }
@@ -245,7 +225,7 @@ Result<MarkerTrack> ParseTrc(std::string_view text, std::string_view source) {
   int64_t frames = 0;
   std::string_view line;
   while (lines.Next(&line)) {
-    const int line_no = lines.line_number();
+    const int line_no = lines.line_no();
     // Scan every field once: count them, parse the values, remember the first bad one.
     size_t count = 0;
     size_t bad_column = SIZE_MAX;
