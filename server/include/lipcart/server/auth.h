@@ -3,8 +3,8 @@
 // call (the Animator's callback methods, health and reflection alike) before any handler runs.
 //
 // gRPC 1.51 runs an AuthMetadataProcessor only on TLS credentials (its insecure server
-// credentials abort in SetAuthMetadataProcessor), and a bearer token sent in plaintext can be read off the wire, so
-// tokens need TLS: Options with auth_tokens_path and no certificate fail at start.
+// credentials abort in SetAuthMetadataProcessor), and a bearer token sent in plaintext can be read
+// off the wire, so tokens need TLS: Options with auth_tokens_path and no certificate fail at start.
 #pragma once
 
 #include <grpcpp/security/auth_metadata_processor.h>
