@@ -175,6 +175,19 @@ Result<MarkerTrack> ParseC3d(std::string_view bytes, std::string_view source) {
       track.marker_names.push_back(name);
     }
   }
+  // Coordinates are returned in mm, like every lipcart track.
+  double to_mm = 1.0;
+  if (const Param* units = get("POINT:UNITS"); units && units->type == -1) {
+    std::string u = units->data;
+    while (!u.empty() && (u.back() == ' ' || u.back() == '\0')) u.pop_back();
+    if (u == "m") {
+      to_mm = 1000.0;
+    } else if (u == "cm") {
+      to_mm = 10.0;
+    } else if (u != "mm" && !u.empty()) {
+      return r.Error(param_start, "POINT:UNITS '" + u + "' is not mm, cm or m");
+    }
+  }
   const bool floats = scale < 0;
   const size_t word = floats ? 4 : 2;
   const size_t frame_bytes = word * (4 * points + analog_per_frame);
@@ -191,7 +204,7 @@ Result<MarkerTrack> ParseC3d(std::string_view bytes, std::string_view source) {
         v[a] = floats ? r.F32(at + a * 4) : r.I16(at + a * 2) * static_cast<double>(scale);
       }
       const bool invalid = floats ? v[3] < 0 : r.I16(at + 6) < 0;
-      for (int a = 0; a < 3; ++a) track.positions(f, 3 * m + a) = invalid ? nan : v[a];
+      for (int a = 0; a < 3; ++a) track.positions(f, 3 * m + a) = invalid ? nan : v[a] * to_mm;
     }
   }
   return track;

@@ -153,5 +153,22 @@ TEST(C3dReader, RejectsFilesThatAreNotIntelC3d) {
               HasSubstr("processor type 85; only 84 (Intel) is read"));
 }
 
+TEST(C3dReader, ConvertsMetresToMillimetresAndRejectsUnknownUnits) {
+  auto bytes = FormatC3d(MakeTrack(2, 1));
+  ASSERT_TRUE(bytes.ok());
+  const size_t units = bytes->find("mm", 512);  // POINT:UNITS, the first "mm" in the parameters
+  ASSERT_NE(units, std::string::npos);
+  std::string metres = *bytes;
+  metres.replace(units, 2, "m ");
+  const auto a = ParseC3d(*bytes, "mm.c3d");
+  const auto b = ParseC3d(metres, "m.c3d");
+  ASSERT_TRUE(a.ok() && b.ok()) << b.status().ToString();
+  EXPECT_DOUBLE_EQ(b->positions(1, 2), 1000.0 * a->positions(1, 2));
+  std::string inches = *bytes;
+  inches.replace(units, 2, "in");
+  EXPECT_THAT(ParseC3d(inches, "in.c3d").status().message(),
+              HasSubstr("POINT:UNITS 'in' is not mm, cm or m"));
+}
+
 }  // namespace
 }  // namespace lipcart

@@ -28,7 +28,8 @@ Result<std::string> FormatC3d(const MarkerTrack& track);
 Status WriteC3dFile(const MarkerTrack& track, const std::filesystem::path& path);
 
 // Reads C3D written by FormatC3d and by other tools that write Intel floating-point or
-// integer 3-D data (analog data is skipped). Invalid points (negative residual) read as NaN.
+// integer 3-D data (analog data is skipped), in mm (POINT:UNITS mm, cm or m; other units are
+// an error). Invalid points (negative residual) read as NaN.
 // For round-trip tests and for importing mocap; errors (DataLoss) name the byte offset.
 Result<MarkerTrack> ParseC3d(std::string_view bytes, std::string_view source);
 Result<MarkerTrack> ReadC3dFile(const std::filesystem::path& path);
