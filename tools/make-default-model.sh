@@ -35,7 +35,7 @@ mkdir -p "$out"
   sed "s|$tmp/model.lcm|$out/model.lcm|" "$tmp/train.txt"
   echo
   echo "\$ lipcart eval --model $out/model.lcm --corpus CORPUS --split test"
-  cat "$tmp/eval.txt"
+  sed "s|$tmp/model.lcm|$out/model.lcm|; s|$tmp/corpus|CORPUS|" "$tmp/eval.txt"
 } >"$out/training-report.txt"
 mv "$tmp/model.lcm" "$out/model.lcm"
 echo "make-default-model: wrote $out/model.lcm ($(stat -c %s "$out/model.lcm") bytes) and" \
