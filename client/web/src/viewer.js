@@ -5,6 +5,7 @@
 //
 // URL parameters (http only; file:// pages use the file pickers):
 //   track=URL  audio=URL  t=SECONDS (start time)  paused=1 (stay paused at t)
+//   az=DEG el=DEG (initial camera azimuth and elevation; 0 0 = from the front)
 // When a frame has been drawn, <body> gets data-state="ready" and data-frame / data-time, so
 // tests can wait for it; load errors set data-state="error" and show the message.
 import * as THREE from 'three';
@@ -79,7 +80,14 @@ class Viewer {
     const centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
     const size = box.isEmpty() ? 200 : box.getSize(new THREE.Vector3()).length();
     this.controls.target.copy(centre);
-    this.camera.position.set(centre.x, centre.y, centre.z + 1.5 * size);
+    // Front view, turned by the optional ?az= (degrees about the vertical, + = towards the
+    // speaker's left) and ?el= (degrees up).
+    const params = new URLSearchParams(window.location.search);
+    const az = THREE.MathUtils.degToRad(Number(params.get('az') || 0));
+    const el = THREE.MathUtils.degToRad(Number(params.get('el') || 0));
+    const d = 1.8 * size;
+    this.camera.position.set(centre.x + d * Math.cos(el) * Math.sin(az), centre.y + d * Math.sin(el),
+      centre.z + d * Math.cos(el) * Math.cos(az));
     this.controls.update();
     this.frame = -1;
     this.showFrame(0);
@@ -171,7 +179,9 @@ function main() {
     const t = Math.max(0, clock.time());
     const frame = Math.round(t * viewer.track.rate);
     if (frame !== viewer.frame) viewer.showFrame(frame);
-    $('time').textContent = t.toFixed(2) + ' / ' + duration.toFixed(2) + ' s  frame ' + viewer.frame;
+    const phone = viewer.track.phones.find((p) => p.start <= t && t < p.end);
+    $('time').textContent = t.toFixed(2) + ' / ' + duration.toFixed(2) + ' s  frame ' + viewer.frame +
+      (phone ? '  /' + phone.phone + '/' : '');
     $('scrub').value = String(duration > 0 ? t / duration : 0);
     document.body.dataset.frame = String(viewer.frame);
     document.body.dataset.time = t.toFixed(3);
