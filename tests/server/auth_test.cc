@@ -249,7 +249,9 @@ TEST(BearerAuth, EveryMethodNeedsAnAcceptedTokenAndRefusalsDoNotStopTheServer) {
     const auto statuses = CallEveryMethod(TlsClient(port, token));
     for (const auto& st : statuses) {
       EXPECT_EQ(st.code(), client::Code::kUnauthenticated) << st.ToString();
-      if (!token.empty()) EXPECT_EQ(st.message().find(token), std::string::npos) << st.message();
+      if (!token.empty()) {
+        EXPECT_EQ(st.message().find(token), std::string::npos) << st.message();
+      }
     }
     auto health = TlsClient(port, token).Health();
     EXPECT_EQ(health.status().code(), client::Code::kUnauthenticated);
