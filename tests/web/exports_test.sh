@@ -28,6 +28,16 @@ for lab in "$src/models/samples/hello_world.lab" "$src/tests/web/mab.lab"; do
     fi
   done
 done
+# Blender's own glTF importer, when Blender is installed (it is not in install-deps: ~80
+# packages; `apt-get install blender` adds it). docs/viewer.md records a run.
+if command -v blender >/dev/null; then
+  for ext in gltf glb; do
+    timeout 120 blender -b --factory-startup --python-exit-code 1 \
+      -P "$src/tests/web/blender_import_check.py" -- "$work/mab.$ext" "$work/mab.csv" \
+      >"$work/blender.log" 2>&1 || { cat "$work/blender.log" >&2; exit 1; }
+    grep "^blender_import_check:" "$work/blender.log"
+  done
+fi
 # One coordinate of frame 3 moved by 0.01 mm: the reader must report a mismatch.
 "$py" - "$work/mab.c3d" "$work/bad.c3d" <<'PY'
 import struct, sys
