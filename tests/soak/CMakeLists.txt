@@ -21,3 +21,10 @@ endif()
 # RUN_SERIAL: each measures lateness and RSS, which other tests' CPU use would distort.
 set_tests_properties(${LIPCART_SOAK_TESTS} PROPERTIES ENVIRONMENT "${LIPCART_SOAK_ENV}"
                      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 120 RUN_SERIAL TRUE)
+
+# The load tester's client behaviours that the scripts use, against the in-process baseline.
+add_executable(lipcart_soak_tests load_behaviours_test.cc)
+target_include_directories(lipcart_soak_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/client)
+target_link_libraries(lipcart_soak_tests PRIVATE lipcart_client lipcart_client_load
+                                         lipcart_baseline GTest::gtest_main lipcart_warnings)
+gtest_discover_tests(lipcart_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
