@@ -1,19 +1,13 @@
 // The Prometheus endpoint: scraped over a plain loopback socket before and after a few calls,
 // the counters move by exactly what the calls did.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
 #include <string>
 #include <thread>
 
+#include "http_get.h"
 #include "test_server.h"
 
 namespace lipcart::server {
@@ -23,49 +17,10 @@ using namespace std::chrono_literals;
 using testing::AddPhones;
 using testing::AnimateAll;
 using testing::HelloWorld;
+using testing::HttpGet;
+using testing::PrometheusSample;
 using testing::SmallSynthesizer;
 using testing::StartTestServer;
-
-// GET http://127.0.0.1:port/path with HTTP/1.0 (the server closes after the reply); the body,
-// or "" on any failure. Every socket operation times out after 2 s.
-std::string HttpGet(int port, const std::string& path) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return "";
-  timeval timeout{2, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-  setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &timeout, sizeof timeout);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  std::string response;
-  if (connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
-    const std::string request = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
-    if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) ==
-        static_cast<ssize_t>(request.size())) {
-      char buf[16384];
-      ssize_t n;
-      while ((n = recv(fd, buf, sizeof buf, 0)) > 0) response.append(buf, static_cast<size_t>(n));
-    }
-  }
-  close(fd);
-  if (response.rfind("HTTP/1.", 0) != 0 || response.find(" 200 ") == std::string::npos) return "";
-  const size_t body = response.find("\r\n\r\n");
-  return body == std::string::npos ? "" : response.substr(body + 4);
-}
-
-// The value of one series (name plus labels exactly as exposed), NaN when absent.
-double Sample(const std::string& text, const std::string& series) {
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.size() > series.size() && line.compare(0, series.size(), series) == 0 &&
-        line[series.size()] == ' ') {
-      return std::strtod(line.c_str() + series.size() + 1, nullptr);
-    }
-  }
-  return std::nan("");
-}
 
 TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
   Options options;
@@ -83,7 +38,8 @@ TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
   for (const std::string& series :
        {std::string("lipcart_streams_total"), std::string("lipcart_frames_sent_total"),
         std::string("lipcart_streams_active"), kInvalid, kOk, kTtffCount}) {
-    EXPECT_FALSE(std::isnan(Sample(before, series))) << series << " missing in:\n" << before;
+    EXPECT_FALSE(std::isnan(PrometheusSample(before, series))) << series << " missing in:\n"
+                                                               << before;
   }
 
   // Three good calls of different lengths and chunk sizes, one with an unknown phone.
@@ -114,15 +70,17 @@ TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
   const auto deadline = std::chrono::steady_clock::now() + 2s;
   do {
     after = HttpGet(port, "/metrics");
-    if (Sample(after, "lipcart_streams_active") == Sample(before, "lipcart_streams_active")) break;
+    if (PrometheusSample(after, "lipcart_streams_active") ==
+        PrometheusSample(before, "lipcart_streams_active"))
+      break;
     std::this_thread::sleep_for(10ms);
   } while (std::chrono::steady_clock::now() < deadline);
   ASSERT_FALSE(after.empty());
 
   auto delta = [&](const std::string& series) {
-    return Sample(after, series) - Sample(before, series);
+    return PrometheusSample(after, series) - PrometheusSample(before, series);
   };
-  EXPECT_EQ(Sample(after, "lipcart_streams_active"), 0);
+  EXPECT_EQ(PrometheusSample(after, "lipcart_streams_active"), 0);
   EXPECT_EQ(delta("lipcart_streams_total"), calls);
   EXPECT_EQ(delta("lipcart_frames_sent_total"), static_cast<double>(frames));
   EXPECT_EQ(delta(kInvalid), 1);
