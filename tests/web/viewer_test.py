@@ -176,8 +176,15 @@ def main():
                             ("glb", t_open, "t.glb")):
             url = "%s?track=%s&audio=t.wav&t=%.4f&paused=1" % (base, tr, t)
             shots[name] = screenshot(url, os.path.join(work, name + ".png"), work)
-        dom = chromium(["--dump-dom", "%s?track=t.json&audio=t.wav&t=%.4f&paused=1" %
-                        (base, t_open)], work).stdout
+        # The .wav loads on Chromium's media threads, outside virtual time, so on a busy
+        # machine it can miss the budget (1 run in 8 at load average 9 on 2 cores): up to
+        # five tries, ~3 s each.
+        for attempt in range(5):
+            dom = chromium(["--dump-dom", "%s?track=t.json&audio=t.wav&t=%.4f&paused=1" %
+                            (base, t_open)], work).stdout
+            if 'data-audio="loaded"' in dom:
+                break
+            print("     the audio was not loaded within the budget (try %d)" % (attempt + 1))
     finally:
         server.shutdown()
 
