@@ -151,6 +151,28 @@ TEST_F(LoadBehaviour, LatenessWindowsCoverEveryPacedFrameOnce) {
   EXPECT_GE(report->lateness_max_ms, report->lateness_p99_ms);
 }
 
+TEST(FormatReport, JsonHasTheNewFieldsAndKeepsErrorsLastForTheScripts) {
+  LoadReport r;
+  r.lateness_max_ms = 12.5;
+  r.failed_p99_ms = 3.25;
+  r.calls_cancelled = 4;
+  r.windows.push_back({0.0, 10, 1.0, 2.0, 3.0});
+  r.windows.push_back({5.0, 20, 1.5, 2.5, 3.5});
+  r.errors["RESOURCE_EXHAUSTED"] = 7;
+  const std::string json = FormatReportJson(r);
+  EXPECT_NE(json.find("\"lateness_max_ms\": 12.5000"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"failed_p99_ms\": 3.2500"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"calls_cancelled\": 4"), std::string::npos) << json;
+  EXPECT_NE(json.find("{\"start_s\": 5.000, \"frames\": 20, \"p50_ms\": 1.5000"), std::string::npos)
+      << json;
+  // tests/soak/lib.sh and tools/bench-service.sh read the errors as the last object.
+  const std::string tail = "\"errors\": {\"RESOURCE_EXHAUSTED\": 7}}\n";
+  ASSERT_GE(json.size(), tail.size());
+  EXPECT_EQ(json.substr(json.size() - tail.size()), tail) << json;
+  const std::string table = FormatReportTable(r);
+  EXPECT_NE(table.find("window      5.0 s"), std::string::npos) << table;
+}
+
 TEST(RunLoad, RejectsOutOfRangeBehaviourOptions) {
   LoadOptions o;
   o.read_fraction = 1.5;
