@@ -1,6 +1,9 @@
 # TTS adapters, WAV I/O, the renderer and `lipcart say` end to end (espeak-ng, Festival and
 # ffmpeg from Debian; deploy/install-deps.sh installs them). The --server test starts the real
 # server in-process on 127.0.0.1:0 when the service is built.
+if(NOT TARGET lipcart_render)
+  return()
+endif()
 add_executable(lipcart_tts_tests adapters_test.cc frame_renderer_test.cc say_cli_test.cc
                                  say_test_util.cc wav_test.cc)
 target_link_libraries(lipcart_tts_tests PRIVATE lipcart::tts lipcart::render lipcart::core

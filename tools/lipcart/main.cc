@@ -12,7 +12,9 @@ int main(int argc, char** argv) {
   lipcart::cli::AddInspectCommand(app, &exit_code);
   lipcart::cli::AddCorpusCommand(app, &exit_code);
   lipcart::cli::AddEvalCommand(app, &exit_code);
+#ifdef LIPCART_HAVE_SAY
   lipcart::cli::AddSayCommand(app, &exit_code);
+#endif
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }
