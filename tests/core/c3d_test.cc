@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 
 namespace lipcart {
@@ -151,6 +152,22 @@ TEST(C3dReader, RejectsFilesThatAreNotIntelC3d) {
   dec[512 + 3] = 85;  // DEC processor
   EXPECT_THAT(ParseC3d(dec, "a.c3d").status().message(),
               HasSubstr("processor type 85; only 84 (Intel) is read"));
+}
+
+TEST(C3dReader, SurvivesRandomByteCorruption) {
+  const auto bytes = FormatC3d(MakeTrack(6, 3));
+  ASSERT_TRUE(bytes.ok());
+  std::mt19937 rng(7);
+  int rejected = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string b = *bytes;
+    // Corrupt the header and parameter blocks, where the structure lives.
+    const size_t limit = std::min<size_t>(b.size(), 1024);
+    for (int k = 0; k < 4; ++k) b[rng() % limit] = static_cast<char>(rng());
+    const auto r = ParseC3d(b, "fuzz.c3d");  // must return, not crash or over-read (ASan)
+    if (!r.ok()) ++rejected;
+  }
+  EXPECT_GT(rejected, 0);
 }
 
 TEST(C3dReader, ConvertsMetresToMillimetresAndRejectsUnknownUnits) {

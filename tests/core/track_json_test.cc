@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,22 @@ TEST(TrackJson, RejectsEveryTruncationOfAValidFile) {
     const auto r = ParseTrackJson(text.substr(0, n), "cut.json");
     ASSERT_FALSE(r.ok()) << "prefix of " << n << " bytes parsed";
     EXPECT_THAT(r.status().message(), HasSubstr("cut.json:"));
+  }
+}
+
+TEST(TrackJson, SurvivesRandomCorruptionWithErrorsNamingTheSource) {
+  const std::string text = FormatTrackJson(MakeTrack(4, 2), {{"sil", 0.0, 0.02}});
+  std::mt19937 rng(11);
+  const char kBytes[] = "{}[],:\"0-.e9nul ";
+  for (int i = 0; i < 3000; ++i) {
+    std::string t = text;
+    for (int k = 0; k < 3; ++k) t[rng() % t.size()] = kBytes[rng() % (sizeof(kBytes) - 1)];
+    const auto r = ParseTrackJson(t, "fuzz.json");
+    if (!r.ok()) {
+      EXPECT_THAT(r.status().message(), ::testing::StartsWith("fuzz.json:"));
+    } else {
+      EXPECT_EQ(r->track.positions.cols(), 3 * r->track.num_markers());
+    }
   }
 }
 
