@@ -189,7 +189,7 @@ def main():
         server.shutdown()
 
     check('data-state="ready"' in dom, "the served page reports data-state=ready")
-    check('data-audio="loaded"' in dom, "the .wav loads and takes over the clock")
+    check('data-audio="loaded"' in dom, "the .wav loads (its metadata is read) and drives the clock")
     check('data-frame="%d"' % open_f in dom,
           "the audio clock at t=%.3f s shows frame %d" % (t_open, open_f))
     for name, img in shots.items():

@@ -223,22 +223,27 @@ function main() {
       return false;
     }
   };
-  // The audio takes over the clock once its metadata is in, at the position shown so far.
+  // The audio element becomes the clock as soon as it has a source: before its metadata is
+  // in, currentTime is the "default playback start position" (HTML spec), so seeking and the
+  // frame shown work at once, and play() starts the picture only when the sound starts.
   const onAudio = (url) => {
+    const t = clock.time();
+    const wasPlaying = clock.playing;
+    if (wasPlaying) clock.pause();
     audio.onloadedmetadata = () => {
-      const t = clock.time();
-      const wasPlaying = clock.playing;
-      if (wasPlaying) clock.pause();
-      clock.hasAudio = true;
-      clock.seek(t);
       duration = Math.max(duration, audio.duration || 0);
       document.body.dataset.audio = 'loaded';
-      if (wasPlaying) clock.play();
       update();
     };
-    audio.onerror = () => setStatus('the audio could not be loaded or decoded', true);
+    audio.onerror = () => {
+      clock.hasAudio = false; // back to the wall clock
+      setStatus('the audio could not be loaded or decoded', true);
+    };
     audio.src = url;
-    audio.load();
+    clock.hasAudio = true;
+    clock.seek(t);
+    document.body.dataset.audio = 'attached';
+    if (wasPlaying) clock.play().then(() => requestAnimationFrame(loop));
   };
   const ready = () => {
     clock.seek(startTime);
