@@ -42,8 +42,9 @@ TEST(SayServer, ServedFramesEqualTheOfflineFrames) {
 }
 
 TEST(SayServer, ReportsAServerThatIsNotThere) {
-  const auto out = RunLipcart({"say", "hello", "--out", FreshDir("server-none").string(),
-                               "--no-video", "--server", "127.0.0.1:1"});
+  const auto out =
+      RunLipcart({"say", "hello", "--out", FreshDir("server-none").string(), "--no-video",
+                  "--server", "127.0.0.1:1", "--connect-timeout", "0.5"});
   EXPECT_NE(out.exit_code, 0);
   EXPECT_NE(out.stderr_text.find("server 127.0.0.1:1"), std::string::npos) << out.stderr_text;
   EXPECT_NE(out.stderr_text.find("UNAVAILABLE"), std::string::npos) << out.stderr_text;

@@ -33,6 +33,7 @@ struct SayArgs {
   std::string text, out, tts = "espeak", server, model, voice, basename = "say";
   std::string festival = "festival", ffmpeg = "ffmpeg", preset = "veryfast";
   int rate_wpm = 175;
+  double connect_timeout_s = 5.0;
   bool no_video = false;
 };
 
@@ -73,7 +74,8 @@ Status FromClient(const client::Status& s, const std::string& address) {
 Result<MarkerTrack> ServedTrack(const SayArgs& a, const std::vector<LabelSegment>& labels,
                                 FrameRate* rate) {
   client::ClientOptions options;
-  options.connect_timeout = std::chrono::milliseconds(5000);
+  options.connect_timeout =
+      std::chrono::milliseconds(static_cast<int64_t>(a.connect_timeout_s * 1000.0));
   auto c = client::Client::Connect(a.server, options);
   if (!c.ok()) return FromClient(c.status(), a.server);
   std::vector<client::TimedPhone> phones;
@@ -226,9 +228,13 @@ void AddSayCommand(CLI::App& app, int* exit_code) {
                   "Offline: model file (default: the bundled model); with --server: the "
                   "server's model name (default: its default)");
   cmd->add_option("--voice", args->voice, "TTS voice (espeak: en-us; festival: kal_diphone)");
-  cmd->add_option("--rate", args->rate_wpm, "espeak speaking rate (words per minute)")
+  cmd->add_option("--wpm", args->rate_wpm, "espeak speaking rate (words per minute)")
       ->capture_default_str()
       ->check(CLI::Range(80, 450));
+  cmd->add_option("--connect-timeout", args->connect_timeout_s,
+                  "With --server: how long to wait for the server (s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 600.0));
   cmd->add_option("--basename", args->basename, "Output file name stem")->capture_default_str();
   cmd->add_option("--festival", args->festival, "Festival executable (name on PATH or path)")
       ->capture_default_str();
