@@ -12,8 +12,9 @@ viewer_test.py --lipcart BIN --source DIR [--work DIR]
 4. Asserts from the PNG pixels: enough marker-coloured pixels in every shot; the mouth region
    differs between the two times, with the inner lip contour taller when open; the .glb shot
    matches the .json shot at the same time.
-5. file:// mode: the page's DOM after load says the script ran (data-state="waiting") and the
-   console shows no errors.
+5. file:// mode, over the DevTools protocol (tests/web/cdp.py): the page runs from a file, the
+   file pickers load the .json and the .wav, the slider seeks, Play plays the audio and the
+   frame shown follows its clock, and nothing is logged as an error.
 Every Chromium run is bounded (timeout 30 s, virtual time 5 s). Exit 0 = pass, 1 = fail,
 77 = skipped (Chromium or node_modules missing outside CI).
 """
@@ -27,11 +28,13 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
 
 import numpy as np
 
 sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cdp import Chrome  # noqa: E402
 from png import read_png  # noqa: E402
 
 WIDTH, HEIGHT = 640, 480
@@ -121,6 +124,62 @@ def aperture_times(track):
     open_f = extreme({"aa", "ae"}, lambda a, b: a > b)
     closed_f = extreme({"b", "m", "p"}, lambda a, b: a < b)
     return open_f, closed_f, aperture, rate
+
+
+def file_mode(site, work, rate, open_f):
+    profile = tempfile.mkdtemp(dir=work, prefix="profile-")
+    chrome = Chrome(CHROMIUM_FLAGS + ["--user-data-dir=" + profile,
+                                      "--window-size=%d,%d" % (WIDTH, HEIGHT),
+                                      "--autoplay-policy=no-user-gesture-required"], timeout=40)
+    try:
+        page = chrome.open_page("file://" + os.path.join(site, "index.html"))
+        check(chrome.wait_for(page, "document.body.dataset.state === 'waiting'"),
+              "from file:// the script runs and waits for a track")
+        chrome.set_files(page, "#track-file", [os.path.join(site, "t.json")])
+        chrome.set_files(page, "#audio-file", [os.path.join(site, "t.wav")])
+        state = chrome.wait_for(page, "document.body.dataset.state === 'ready' && "
+                                "document.body.dataset.audio === 'loaded' && "
+                                "document.body.dataset.frame")
+        check(state == "0", "from file:// the pickers load the .json and the .wav (frame %s)"
+              % state)
+        t = open_f / rate
+        shown = chrome.evaluate(page, """(() => {
+            const s = document.getElementById('scrub');
+            s.value = String(%.6f / document.getElementById('audio').duration);
+            s.dispatchEvent(new Event('input'));
+            return [Number(document.body.dataset.frame), Number(document.body.dataset.time)];
+          })()""" % t)
+        check(shown and shown[0] == round(shown[1] * rate) and abs(shown[1] - t) < 0.01,
+              "from file:// the slider seeks to t=%.3f s (frame, time shown: %s)" % (t, shown))
+        png = os.path.join(work, "file-mode.png")
+        chrome.screenshot(page, png)
+        n = int(mask(read_png(png), "marker").sum())
+        check(n >= 58 * 8, "from file:// %d marker-coloured pixels (>= %d)" % (n, 58 * 8))
+        chrome.evaluate(page, "document.getElementById('scrub').value = '0';"
+                        "document.getElementById('scrub').dispatchEvent(new Event('input'));"
+                        "document.getElementById('play').click(); 1")
+        samples = []
+        for _ in range(4):
+            time.sleep(0.2)
+            samples.append(chrome.evaluate(page, """(() => {
+                const a = document.getElementById('audio');
+                return [a.currentTime, a.paused, Number(document.body.dataset.frame)];
+              })()"""))
+        print("     playing: [audio currentTime, paused, frame shown] " + str(samples))
+        clock = [x[0] for x in samples]
+        frames = [x[2] for x in samples]
+        check(all(not x[1] for x in samples) and clock == sorted(clock) and clock[-1] > clock[0],
+              "from file:// Play plays the .wav (its clock advances)")
+        # The frame follows the audio clock; headless Chromium runs requestAnimationFrame late
+        # on a busy machine, so allow 10 frames (0.17 s) of lag.
+        check(frames == sorted(frames) and frames[-1] > frames[0] and
+              all(0 <= round(x[0] * rate) - x[2] <= 10 for x in samples),
+              "from file:// the frame shown follows the audio clock")
+        errors = chrome.console_errors()
+        check(not errors, "from file:// no script errors or console errors %s" % errors[:3])
+    finally:
+        chrome.close()
+        shutil.rmtree(profile, ignore_errors=True)
 
 
 class QuietHandler(http.server.SimpleHTTPRequestHandler):
@@ -219,14 +278,10 @@ def main():
         check(glb_diff < 200, "the .glb track draws the same face as the .json (%d pixels differ)"
               % glb_diff)
 
-    # file:// mode: a classic script, no fetch; the page waits for the file pickers.
-    file_url = "file://" + os.path.join(site, "index.html")
-    r = chromium(["--enable-logging=stderr", "--v=0", "--dump-dom", file_url], work)
-    check('data-state="waiting"' in r.stdout, "from file:// the script runs and waits for a track")
-    console_errors = [l for l in r.stderr.splitlines() if "CONSOLE" in l and
-                      ("Uncaught" in l or "Error" in l)]
-    check(not console_errors, "from file:// the console shows no script errors %s" %
-          console_errors[:3])
+    # file:// mode, driven over the DevTools protocol: the page must run from a file (a classic
+    # script, no fetch), load the track and the .wav through the file pickers (FileReader),
+    # seek with the slider, and play with the picture following the audio clock.
+    file_mode(site, work, rate, open_f)
     if not args.work:
         shutil.rmtree(work, ignore_errors=True)
     print("viewer_test: %d failure(s)" % len(failures))
