@@ -28,6 +28,21 @@ for lab in "$src/models/samples/hello_world.lab" "$src/tests/web/mab.lab"; do
     fi
   done
 done
+# More than 65535 frames (70.6 s at 1000 Hz, one marker): the header's 16-bit frame fields
+# saturate and the Python reader must take the frame range from TRIAL:ACTUAL_END_FIELD.
+"$py" - "$work/long.lab" <<'PY'
+import sys
+t, lines = 0, []
+for p, d in [("sil", 3000000)] + [("m", 800000), ("aa", 2000000), ("b", 800000), ("aa", 2000000)] * 125 + [("sil", 3000000)]:
+    lines.append("%d %d %s" % (t, t + d, p))
+    t += d
+open(sys.argv[1], "w").write("\n".join(lines) + "\n")
+PY
+for ext in c3d csv; do
+  "$lipcart" synth --phones "$work/long.lab" --rate 1000 --marker LowerLipInnerCenter \
+    --out "$work/long.$ext" >/dev/null
+done
+"$py" "$src/tests/web/read_c3d.py" "$work/long.c3d" --csv "$work/long.csv"
 # Blender's own glTF importer, when Blender is installed (it is not in install-deps: ~80
 # packages; `apt-get install blender` adds it). docs/viewer.md records a run.
 if command -v blender >/dev/null; then
