@@ -1,5 +1,6 @@
-// C3D motion-capture files (the C3D User Guide, c3d.org): the binary format that mocap and
-// animation tools (Vicon Nexus, Qualisys, Motive, Mokka, Blender add-ons, ezc3d, BTK) open.
+// C3D motion-capture files (the C3D User Guide, c3d.org): the standard binary format of
+// motion-capture and biomechanics tools. docs/viewer.md says which readers this writer's output
+// was checked with (and which were not available).
 //
 // The writer produces an Intel (processor type 84), floating-point C3D: a 512-byte header
 // block, the parameter section (groups POINT, ANALOG with USED = 0, and TRIAL), then one
@@ -8,7 +9,7 @@
 // guide specifies; every other point has residual 0. More than 65535 frames do not fit the
 // 16-bit POINT:FRAMES and header fields: the writer then stores 65535 there and the real
 // frame range in TRIAL:ACTUAL_START_FIELD/ACTUAL_END_FIELD (two 16-bit words, low first),
-// the convention the guide documents for long trials. docs/viewer.md lists the checks.
+// the convention the guide documents for long trials.
 #pragma once
 
 #include <filesystem>
