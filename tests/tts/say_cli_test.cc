@@ -13,13 +13,10 @@
 
 #include "lipcart/labels.h"
 #include "lipcart/phone_set.h"
+#include "lipcart/track_json.h"
 #include "lipcart/trc.h"
 #include "lipcart/tts/wav.h"
 #include "say_test_util.h"
-#if __has_include("lipcart/track_json.h")
-#include "lipcart/track_json.h"
-#define HAVE_TRACK_JSON 1
-#endif
 
 namespace lipcart::tts::testing {
 namespace {
@@ -205,7 +202,6 @@ TEST_P(Say, Mp4HasOneVideoAndOneAudioStreamAsLongAsTheWav) {
   EXPECT_EQ(audio, 1);
 }
 
-#ifdef HAVE_TRACK_JSON
 TEST_P(Say, JsonTrackHoldsTheTrcFramesAndTheLabels) {
   auto json = ReadTrackJsonFile(File(".json"));
   ASSERT_TRUE(json.ok()) << json.status().ToString();
@@ -219,7 +215,6 @@ TEST_P(Say, JsonTrackHoldsTheTrcFramesAndTheLabels) {
   EXPECT_EQ(json->phones.front().phone, labels->front().label);
   EXPECT_NEAR(json->phones.back().end_s, TicksToSeconds(labels->back().end), 1e-6);
 }
-#endif
 
 INSTANTIATE_TEST_SUITE_P(Engines, Say, ::testing::Values("espeak", "festival"),
                          [](const auto& param_info) { return param_info.param; });

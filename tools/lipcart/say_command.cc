@@ -14,14 +14,10 @@
 #include "lipcart/phone_set.h"
 #include "lipcart/render/video.h"
 #include "lipcart/synthesizer.h"
-#include "lipcart/trc.h"
+#include "lipcart/track_file.h"
 #include "lipcart/tts/phones.h"
 #include "lipcart/tts/tts.h"
 #include "lipcart/tts/wav.h"
-#if __has_include("lipcart/track_file.h")
-#include "lipcart/track_file.h"
-#define LIPCART_SAY_HAVE_TRACK_FILE 1
-#endif
 #ifdef LIPCART_HAVE_CLIENT
 #include "lipcart/client/client.h"
 #endif
@@ -100,44 +96,6 @@ Result<MarkerTrack> ServedTrack(const SayArgs& a, const std::vector<LabelSegment
 }
 #endif
 
-// The .json track: track_file.h when present, else the same schema written here.
-Status WriteJsonTrack(const MarkerTrack& track, const std::vector<LabelSegment>& labels,
-                      const std::filesystem::path& path) {
-#ifdef LIPCART_SAY_HAVE_TRACK_FILE
-  TrackFileOptions options;
-  for (const auto& l : labels) {
-    options.phones.push_back({l.label, TicksToSeconds(l.start), TicksToSeconds(l.end)});
-  }
-  return WriteTrackFile(track, path, options);
-#else
-  std::string s = "{\"format\":\"lipcart-track\",\"version\":1,\"rate_hz\":";
-  char num[64];
-  std::snprintf(num, sizeof num, "%.17g", track.rate_hz);
-  s += num;
-  s += ",\"units\":\"mm\",\"markers\":[";
-  for (int m = 0; m < track.num_markers(); ++m) {
-    s += (m ? ",\"" : "\"") + track.marker_names[static_cast<size_t>(m)] + "\"";
-  }
-  s += "],\"frame_count\":" + std::to_string(track.num_frames()) + ",\"frames\":[";
-  for (int f = 0; f < track.num_frames(); ++f) {
-    s += f ? ",[" : "[";
-    for (Eigen::Index v = 0; v < track.positions.cols(); ++v) {
-      std::snprintf(num, sizeof num, "%s%.9g", v ? "," : "", track.positions(f, v));
-      s += num;
-    }
-    s += "]";
-  }
-  s += "],\"phones\":[";
-  for (size_t i = 0; i < labels.size(); ++i) {
-    std::snprintf(num, sizeof num, "\"start\":%.7f,\"end\":%.7f}", TicksToSeconds(labels[i].start),
-                  TicksToSeconds(labels[i].end));
-    s += (i ? ",{\"phone\":\"" : "{\"phone\":\"") + labels[i].label + "\"," + num;
-  }
-  s += "]}\n";
-  return WriteTextFile(path, s);
-#endif
-}
-
 int RunSay(const SayArgs& a) {
   namespace fs = std::filesystem;
   if (a.text.find_first_not_of(" \t\r\n") == std::string::npos) {
@@ -188,10 +146,16 @@ int RunSay(const SayArgs& a) {
   if (a.server.empty()) track = OfflineTrack(a, model, *labels);
   if (!track.ok()) return Fail(track.status());
 
-  for (const Status& st :
-       {tts::WriteWavFile(file(".wav"), spoken->samples, spoken->sample_rate_hz),
-        WriteTextFile(file(".lab"), FormatHtkLabels(*labels)), WriteTrcFile(*track, file(".trc")),
-        WriteMarkerCsvFile(*track, file(".csv")), WriteJsonTrack(*track, *labels, file(".json"))}) {
+  // The .json track carries the phones too (core's track_file.h picks the format).
+  TrackFileOptions track_options;
+  for (const auto& l : *labels) {
+    track_options.phones.push_back({l.label, TicksToSeconds(l.start), TicksToSeconds(l.end)});
+  }
+  for (const Status& st : {tts::WriteWavFile(file(".wav"), spoken->samples, spoken->sample_rate_hz),
+                           WriteTextFile(file(".lab"), FormatHtkLabels(*labels)),
+                           WriteTrackFile(*track, file(".trc"), track_options),
+                           WriteTrackFile(*track, file(".csv"), track_options),
+                           WriteTrackFile(*track, file(".json"), track_options)}) {
     if (!st.ok()) return Fail(st);
   }
   if (!a.no_video) {
