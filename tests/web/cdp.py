@@ -70,9 +70,9 @@ class Chrome:
         self.send("Page.navigate", {"url": url}, session=session)
         return session
 
-    def evaluate(self, session, expression):
-        r = self.send("Runtime.evaluate", {"expression": expression, "returnByValue": True},
-                      session=session)
+    def evaluate(self, session, expression, await_promise=False):
+        r = self.send("Runtime.evaluate", {"expression": expression, "returnByValue": True,
+                                           "awaitPromise": await_promise}, session=session)
         return r.get("result", {}).get("value")
 
     def wait_for(self, session, expression, timeout=10.0):

@@ -161,19 +161,22 @@ def file_mode(site, work, rate, open_f):
         samples = []
         for _ in range(4):
             time.sleep(0.2)
-            samples.append(chrome.evaluate(page, """(() => {
-                const a = document.getElementById('audio');
-                return [a.currentTime, a.paused, Number(document.body.dataset.frame)];
-              })()"""))
+            # Read inside an animation frame, after the viewer's own callback for that frame
+            # (callbacks run in the order they were requested), so the two values agree.
+            samples.append(chrome.evaluate(page, """new Promise((done) =>
+                requestAnimationFrame(() => {
+                  const a = document.getElementById('audio');
+                  done([a.currentTime, a.paused, Number(document.body.dataset.frame)]);
+                }))""", await_promise=True))
         print("     playing: [audio currentTime, paused, frame shown] " + str(samples))
         clock = [x[0] for x in samples]
         frames = [x[2] for x in samples]
         check(all(not x[1] for x in samples) and clock == sorted(clock) and clock[-1] > clock[0],
               "from file:// Play plays the .wav (its clock advances)")
-        # The frame follows the audio clock; headless Chromium runs requestAnimationFrame late
-        # on a busy machine, so allow 10 frames (0.17 s) of lag.
+        # The frame drawn is the audio clock's frame as of the viewer's callback in the same
+        # animation frame: at most one frame behind the clock read just after it.
         check(frames == sorted(frames) and frames[-1] > frames[0] and
-              all(0 <= round(x[0] * rate) - x[2] <= 10 for x in samples),
+              all(0 <= round(x[0] * rate) - x[2] <= 1 for x in samples),
               "from file:// the frame shown follows the audio clock")
         errors = chrome.console_errors()
         check(not errors, "from file:// no script errors or console errors %s" % errors[:3])
@@ -244,8 +247,19 @@ def main():
             if 'data-audio="loaded"' in dom:
                 break
             print("     the audio was not loaded within the budget (try %d)" % (attempt + 1))
+        # Bad input is shown, not swallowed: a wrong format and a missing file.
+        with open(os.path.join(site, "bad.json"), "w") as f:
+            f.write('{"format":"lipcart-track","version":1,"rate_hz":60,"units":"m"}')
+        bad = {name: chromium(["--dump-dom", "%s?track=%s" % (base, name)], work).stdout
+               for name in ("bad.json", "missing.json")}
     finally:
         server.shutdown()
+
+    check('data-state="error"' in bad["bad.json"] and
+          'track units "m", expected "mm"' in bad["bad.json"],
+          "a track in metres is refused with a message naming the units")
+    check('data-state="error"' in bad["missing.json"] and "missing.json: HTTP 404" in
+          bad["missing.json"], "a missing track is reported (HTTP 404)")
 
     check('data-state="ready"' in dom, "the served page reports data-state=ready")
     check('data-audio="loaded"' in dom, "the .wav loads (its metadata is read) and drives the clock")
