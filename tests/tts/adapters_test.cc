@@ -174,7 +174,13 @@ TEST(MapToModelPhones, MapsEspeakPausesToSilenceAndNamesAnUnmappableSymbol) {
   EXPECT_EQ((*m)[1].label, "b");
   EXPECT_EQ((*m)[2].label, "er");
   EXPECT_EQ((*m)[3].label, "sil");
-  r.phones.push_back({"Q~", 40, 50});
+  r.phones.push_back({"_", 40, 41});  // a second pause joins the first
+  auto joined = MapToModelPhones(r, DefaultEnglishPhoneSet());
+  ASSERT_TRUE(joined.ok());
+  ASSERT_EQ(joined->size(), 4u);
+  EXPECT_EQ(joined->back().start, 30);
+  EXPECT_EQ(joined->back().end, 41);
+  r.phones.back() = {"Q~", 40, 50};
   auto bad = MapToModelPhones(r, DefaultEnglishPhoneSet());
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("'Q~'"), std::string::npos) << bad.status().message();

@@ -60,14 +60,24 @@ Result<std::vector<LabelSegment>> MapToModelPhones(const TtsResult& result,
   const std::string source = result.engine + " phones";
   auto mapped = map->Apply(SymbolsToSegments(result.phones), source);
   if (!mapped.ok()) return mapped.status();
+  const PhoneId silence = phone_set.silence();
+  std::vector<LabelSegment> out;
+  out.reserve(mapped->size());
   for (auto& seg : *mapped) {
-    if (seg.label.empty()) seg.label = phone_set.name(phone_set.silence());
-    if (!phone_set.Find(seg.label)) {
+    if (seg.label.empty()) seg.label = phone_set.name(silence);
+    const auto id = phone_set.Find(seg.label);
+    if (!id) {
       return NotFoundError(source + ":" + std::to_string(seg.line) + ": the " + result.engine +
                            " map gives '" + seg.label + "', which is not a phone of the model");
     }
+    // Engines end with runs of pauses (espeak: `_:` then a 0.1 ms `_`): one silence each.
+    if (*id == silence && !out.empty() && phone_set.Find(out.back().label) == silence) {
+      out.back().end = seg.end;
+      continue;
+    }
+    out.push_back(std::move(seg));
   }
-  return mapped;
+  return out;
 }
 
 }  // namespace lipcart::tts

@@ -18,7 +18,8 @@ namespace lipcart::tts {
 std::vector<LabelSegment> SymbolsToSegments(const std::vector<TimedSymbol>& symbols);
 
 // Maps `result.phones` with the built-in map named result.engine, then checks every label
-// against `phone_set`. Empty symbols and the engines' pauses become the set's silence. An
+// against `phone_set`. Empty symbols and the engines' pauses become the set's silence, and
+// consecutive silences one segment. An
 // unmappable symbol is an error naming it, its index ("<engine> phones:<index>") and the
 // table. The segments keep the symbols' times, so the last still ends at the audio end.
 Result<std::vector<LabelSegment>> MapToModelPhones(const TtsResult& result,
