@@ -9,7 +9,7 @@ endif()
 add_test(NAME Exports.C3dAndGltfMatchTheTrcAndCsvInIndependentReaders
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.sh $<TARGET_FILE:lipcart>
                  ${PROJECT_SOURCE_DIR} ${LIPCART_SYSTEM_PYTHON3})
-set_tests_properties(Exports.C3dAndGltfMatchTheTrcAndCsvInIndependentReaders PROPERTIES TIMEOUT 60)
+set_tests_properties(Exports.C3dAndGltfMatchTheTrcAndCsvInIndependentReaders PROPERTIES TIMEOUT 120)
 
 # Skips (77) without chromium or client/web/node_modules, except under CI=true, where it fails.
 add_test(NAME Viewer.DrawsMarkersAndMovesTheMouthInHeadlessChromium

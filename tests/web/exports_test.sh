@@ -46,12 +46,31 @@ done
 # Blender's own glTF importer, when Blender is installed (it is not in install-deps: ~80
 # packages; `apt-get install blender` adds it). docs/viewer.md records a run.
 if command -v blender >/dev/null; then
-  for ext in gltf glb; do
+  for ext in glb; do  # the .gltf container is covered by the two checks above (Blender: ~3 s a run)
     timeout 120 blender -b --factory-startup --python-exit-code 1 \
       -P "$src/tests/web/blender_import_check.py" -- "$work/mab.$ext" "$work/mab.csv" \
       >"$work/blender.log" 2>&1 || { cat "$work/blender.log" >&2; exit 1; }
     grep "^blender_import_check:" "$work/blender.log"
   done
+fi
+# A track 1.8 mm away (--gain 1.2) must fail every glTF check against the --gain 1 CSV.
+"$lipcart" synth --phones "$src/tests/web/mab.lab" --gain 1.2 --out "$work/gain.glb" >/dev/null
+if "$py" "$src/tests/web/check_gltf.py" "$work/gain.glb" --csv "$work/mab.csv" 2>/dev/null >&2; then
+  echo "FAIL: check_gltf.py accepted a different track" >&2
+  exit 1
+fi
+if command -v node >/dev/null && [ -d "$src/client/web/node_modules/three" ] &&
+  node "$src/tests/web/gltf_three_check.mjs" "$src/client/web" "$work/gain.glb" \
+    "$work/mab.csv" >/dev/null 2>&1; then
+  echo "FAIL: gltf_three_check.mjs accepted a different track" >&2
+  exit 1
+fi
+if command -v blender >/dev/null &&
+  timeout 120 blender -b --factory-startup --python-exit-code 1 \
+    -P "$src/tests/web/blender_import_check.py" -- "$work/gain.glb" "$work/mab.csv" \
+    >/dev/null 2>&1; then
+  echo "FAIL: blender_import_check.py accepted a different track" >&2
+  exit 1
 fi
 # One coordinate of frame 3 moved by 0.01 mm: the reader must report a mismatch.
 "$py" - "$work/mab.c3d" "$work/bad.c3d" <<'PY'
@@ -66,4 +85,4 @@ if "$py" "$src/tests/web/read_c3d.py" "$work/bad.c3d" --csv "$work/mab.csv" 2>/d
   echo "FAIL: read_c3d.py accepted a C3D with a changed coordinate" >&2
   exit 1
 fi
-echo "exports_test: C3D, glTF and GLB match the TRC/CSV; a changed coordinate is caught"
+echo "exports_test: C3D, glTF and GLB match the TRC/CSV; a changed coordinate and a different track are caught"
