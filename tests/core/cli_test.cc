@@ -88,7 +88,7 @@ TEST_F(LipcartCli, BadInputExitsWith2AndSaysWhatWasWrong) {
       {"synth --model " + Model() + " --phones " + Path("bad.lab") + " --out " + Path("x.trc"),
        "bad.lab:2: unknown phone 'qq'"},
       {"synth --model " + Model() + " --phones " + Path("bad.lab") + " --out " + Path("x.wav"),
-       "--out must end in .trc or .csv"},
+       "unknown extension '.wav'; track files can be .trc .csv .json .c3d .gltf .glb"},
       {"train --corpus " + Path("nowhere") + " --out " + Path("y.lcm"), "does not exist"},
       {"train --corpus " + Path("corpus") + " --out " + Path("y.lcm") + " --upper-lip Nope",
        "lip marker 'Nope' (--upper-lip)"},
