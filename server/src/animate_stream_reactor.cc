@@ -2,8 +2,9 @@
 
 namespace lipcart::server {
 
-AnimateStreamReactor::AnimateStreamReactor(ServiceContext* ctx)
-    : ctx_(ctx), slot_(ctx), start_(FramePump::Clock::now()) {
+AnimateStreamReactor::AnimateStreamReactor(ServiceContext* ctx,
+                                           const grpc::CallbackServerContext* call)
+    : ctx_(ctx), call_(call), slot_(ctx), start_(FramePump::Clock::now()) {
   std::lock_guard lock(mu_);
   if (!slot_.acquired()) {
     FinishLocked(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -19,7 +20,15 @@ void AnimateStreamReactor::OnReadDone(bool ok) {
   std::lock_guard lock(mu_);
   if (finish_called_ || cancelled_ || error_) return;
   if (!ok) {
-    // The client half-closed (a cancelled call also lands here, then OnCancel finishes).
+    if (CallEnded()) {
+      // Not a half-close: taking it for one reported a stream cancelled (or out of time)
+      // before its first message as INVALID_ARGUMENT ("phones: empty"), and rendered the
+      // rest of a cancelled utterance. OnCancel may come later; it then does nothing.
+      cancelled_ = true;
+      if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus());
+      return;
+    }
+    // The client half-closed.
     input_done_ = true;
     if (Status s = HandleHalfClose(); !s.ok()) return FailLocked(s);
     return MaybeSendLocked();
@@ -65,7 +74,7 @@ void AnimateStreamReactor::FailLocked(const Status& status) {
 
 void AnimateStreamReactor::MaybeSendLocked() {
   if (finish_called_ || write_pending_ || alarm_pending_ || error_ || !pump_) return;
-  if (cancelled_) return FinishLocked(grpc::Status::CANCELLED);
+  if (cancelled_) return FinishLocked(EndedStatus());
   if (pump_->last_sent()) return FinishLocked(grpc::Status::OK);
   if (!pump_->HasChunk()) return;  // wait for more phones
   const auto delay = pump_->BuildChunk();
@@ -93,7 +102,7 @@ void AnimateStreamReactor::OnAlarm(bool ok) {
   alarm_pending_ = false;
   // A write's completion needs mu_, so the reactor outlives this lock on that path.
   if (ok && !cancelled_ && !error_) return WriteLocked();
-  const grpc::Status status = error_ ? *error_ : grpc::Status::CANCELLED;
+  const grpc::Status status = error_ ? *error_ : EndedStatus();
   if (!TakeFinishLocked(status)) return;
   // The alarm is not a reaction: OnDone may delete `this` once Finish is called.
   lock.unlock();
@@ -106,10 +115,21 @@ void AnimateStreamReactor::OnCancel() {
     std::lock_guard lock(mu_);
     cancelled_ = true;
     cancel_alarm = alarm_pending_;
-    if (!write_pending_ && !alarm_pending_) FinishLocked(grpc::Status::CANCELLED);
+    if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus());
   }
   // OnDone cannot run before OnCancel returns, so `this` is alive here.
   if (cancel_alarm) alarm_.Cancel();
+}
+
+bool AnimateStreamReactor::CallEnded() const {
+  return call_->IsCancelled() || call_->deadline() <= std::chrono::system_clock::now();
+}
+
+grpc::Status AnimateStreamReactor::EndedStatus() const {
+  if (call_->deadline() <= std::chrono::system_clock::now()) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded");
+  }
+  return grpc::Status::CANCELLED;
 }
 
 bool AnimateStreamReactor::TakeFinishLocked(const grpc::Status& status) {

@@ -72,7 +72,7 @@ grpc::ServerWriteReactor<v1::FrameChunk>* AnimatorService::Animate(
 
 grpc::ServerBidiReactor<v1::AnimateStreamRequest, v1::FrameChunk>* AnimatorService::AnimateStream(
     grpc::CallbackServerContext* context) {
-  return new AnimateStreamReactor(ctx_);
+  return new AnimateStreamReactor(ctx_, context);
 }
 
 }  // namespace lipcart::server

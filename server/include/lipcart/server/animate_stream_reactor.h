@@ -22,7 +22,8 @@ namespace lipcart::server {
 class AnimateStreamReactor final
     : public grpc::ServerBidiReactor<v1::AnimateStreamRequest, v1::FrameChunk> {
  public:
-  explicit AnimateStreamReactor(ServiceContext* ctx);
+  // `call` outlives the reactor (gRPC deletes the context after OnDone).
+  AnimateStreamReactor(ServiceContext* ctx, const grpc::CallbackServerContext* call);
 
   void OnReadDone(bool ok) override;
   void OnWriteDone(bool ok) override;
@@ -39,8 +40,16 @@ class AnimateStreamReactor final
   void FinishLocked(const grpc::Status& status);
   // FinishLocked for non-reactions (the alarm): the caller must unlock before Finish.
   bool TakeFinishLocked(const grpc::Status& status);
+  // Whether the call has ended under the reactor (client cancel, deadline, lost connection)
+  // rather than the client half-closing: gRPC fails the pending read in both cases, and may
+  // do so before OnCancel runs.
+  bool CallEnded() const;
+  // The outcome of a call that ended under the reactor, for the metrics (the client has its
+  // own status already): DEADLINE_EXCEEDED once the deadline has passed, else CANCELLED.
+  grpc::Status EndedStatus() const;
 
   ServiceContext* ctx_;
+  const grpc::CallbackServerContext* call_;
   StreamSlot slot_;
   const FramePump::Clock::time_point start_;
   std::mutex mu_;

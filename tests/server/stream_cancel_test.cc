@@ -1,0 +1,78 @@
+// An AnimateStream call that ends under the server (deadline, client cancel) before its first
+// message is not a half-close: gRPC fails the server's pending read in both cases, sometimes
+// before OnCancel. Taking the failed read for a half-close counted such calls as
+// INVALID_ARGUMENT ("phones: empty"); tests/soak/faults.sh's deadline storm found 23,003 of
+// them in 5 s. Only streams that really half-close with no message may count so.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "http_get.h"
+#include "test_server.h"
+
+namespace lipcart::server {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::HttpGet;
+using testing::PrometheusSample;
+using testing::StartTestServer;
+
+double Code(const std::string& page, const char* code) {
+  return PrometheusSample(page, std::string("lipcart_calls_finished_total{code=\"") + code + "\"}");
+}
+
+TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid) {
+  Options options;
+  options.metrics_address = "127.0.0.1:0";
+  auto t = StartTestServer(options);
+  ASSERT_NE(t.server, nullptr);
+  const std::string before = HttpGet(t.server->metrics_port(), "/metrics");
+  ASSERT_FALSE(std::isnan(Code(before, "INVALID_ARGUMENT"))) << before;
+
+  // A storm: 8 threads, each opening streams that send nothing and run out of time in a few
+  // milliseconds, so the server sees the deadline while its first read is pending.
+  std::vector<std::thread> storm;
+  for (int thread = 0; thread < 8; ++thread) {
+    storm.emplace_back([&, thread] {
+      for (int i = 0; i < 60; ++i) {
+        grpc::ClientContext context;
+        context.set_deadline(std::chrono::system_clock::now() +
+                             std::chrono::milliseconds(2 + (i + thread) % 8));
+        auto stream = t.stub->AnimateStream(&context);
+        (void)stream->Finish();
+      }
+    });
+  }
+  // The control: streams that half-close at once with no message are INVALID_ARGUMENT.
+  const int kEmpty = 20;
+  for (int i = 0; i < kEmpty; ++i) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + 10s);
+    auto stream = t.stub->AnimateStream(&context);
+    ASSERT_TRUE(stream->WritesDone());
+    EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  for (auto& th : storm) th.join();
+  const auto drain_end = std::chrono::steady_clock::now() + 5s;
+  while (t.server->active_streams() > 0 && std::chrono::steady_clock::now() < drain_end) {
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(t.server->active_streams(), 0);
+
+  const std::string after = HttpGet(t.server->metrics_port(), "/metrics");
+  EXPECT_EQ(Code(after, "INVALID_ARGUMENT") - Code(before, "INVALID_ARGUMENT"), kEmpty);
+  // The storm's calls that reached a reactor count as what ended them.
+  const double ended = (Code(after, "DEADLINE_EXCEEDED") - Code(before, "DEADLINE_EXCEEDED")) +
+                       (Code(after, "CANCELLED") - Code(before, "CANCELLED"));
+  EXPECT_GT(ended, 0) << after;
+  std::printf("storm: %.0f calls reached the server and ended DEADLINE_EXCEEDED or CANCELLED\n",
+              ended);
+}
+
+}  // namespace
+}  // namespace lipcart::server
