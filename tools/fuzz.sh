@@ -5,9 +5,12 @@
 # crashes to <build>/artifacts/. Prints one line per target: executions, rate, crashes.
 # Exits 1 if any target crashed, leaked or timed out.
 #   tools/fuzz.sh [SECONDS] [TARGET...]     targets: trc htk_labels textgrid pho phone_json
-#                    speech_marks questions expression_spans model request (default: all)
+#                    speech_marks questions expression_spans model track_json c3d request
+#                    (default: all)
 #   FUZZ_JOBS=2 runs that many targets at once; FUZZ_RUNS=N also stops a target after N
 #   executions (the long runs of docs/reliability.md: FUZZ_RUNS=10000000 tools/fuzz.sh 900).
+#   FUZZ_TESTS=ON also builds the test suite in the same instrumented build, so that
+#   `tools/test-sanitizers.sh suite build-fuzz` can run it under ASan+UBSan (CI does).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-20}
@@ -17,13 +20,18 @@ build=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${FUZZ_JOBS:-1}
 
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DLIPCART_FUZZ=ON -DLIPCART_BUILD_TESTS=OFF -DLIPCART_BUILD_BENCHMARKS=OFF >/dev/null
+  -DLIPCART_FUZZ=ON -DLIPCART_BUILD_TESTS="${FUZZ_TESTS:-OFF}" -DLIPCART_BUILD_BENCHMARKS=OFF \
+  >/dev/null
 # Default: every target tests/fuzz/CMakeLists.txt defines.
 if [ ${#targets[@]} -eq 0 ]; then
   mapfile -t targets < <(cmake --build "$build" --target help |
     sed -n 's/^fuzz_\([a-z_]*\): .*/\1/p' | grep -vx make_model_seed)
 fi
-cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
+if [ "${FUZZ_TESTS:-OFF}" = ON ]; then
+  cmake --build "$build" --parallel "$(nproc)"
+else
+  cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
+fi
 
 run_one() {
   local t=$1 log="$build/fuzz-logs/$1.log"

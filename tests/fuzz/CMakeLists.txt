@@ -2,7 +2,7 @@
 # The top CMakeLists.txt instruments every library with fuzzer-no-link,address,undefined;
 # only these executables link libFuzzer's main. Seeds: corpus/<target>/; runner: tools/fuzz.sh.
 set(LIPCART_FUZZ_CORE_TARGETS trc htk_labels textgrid pho phone_json speech_marks questions
-                              expression_spans model)
+                              expression_spans model track_json c3d)
 foreach(name ${LIPCART_FUZZ_CORE_TARGETS})
   add_executable(fuzz_${name} ${name}_fuzz.cc)
   target_link_libraries(fuzz_${name} PRIVATE lipcart::core lipcart_warnings)
