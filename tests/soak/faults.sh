@@ -3,8 +3,8 @@
 # calls, client cancels, deadline storms. After each case the server must be healthy (SERVING;
 # Animate and AnimateStream of the sample give identical frames, and the same as before the
 # faults), and lipcart_streams_active must be back to 0 within 10 s. Every case runs in each
-# of R rounds (default 2); the idle RSS after the last round must be within 10% of that after
-# the first (no leak: a leak grows in every round; see the loop below).
+# of R rounds (default 2); the highest idle RSS after a case of the last round must be within
+# 10% of that of the first (no leak: a leak grows in every round; see the loop below).
 #
 #   tests/soak/faults.sh [--quick] [--streams N] [--rounds R] [--build DIR] [--out DIR]
 #
@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 rss_margin_pct=10
-declare -a round_rss
+declare -a round_max
 
 source tools/lib/server.sh
 source tests/soak/lib.sh
@@ -80,7 +80,10 @@ check() {
     fail+=("$name: $(cat "$work/check.err")")
   fi
   codes >"$work/codes.after"
-  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(awk -v k="$(soak_rss_kb "$server_pid")" 'BEGIN {printf "%.1f", k / 1024}') |")
+  local rss
+  rss=$(soak_rss_kb "$server_pid")
+  [ "$rss" -gt "${round_max[$round]:-0}" ] && round_max[$round]=$rss
+  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(awk -v k="$rss" 'BEGIN {printf "%.1f", k / 1024}') |")
   echo "faults: $name: streams 0 after $drain s, health $health"
 }
 # outcome JSON: "N calls: ok A, cut off or cancelled C, errors CODE n, ..." from the report.
@@ -156,22 +159,21 @@ all_cases() {
     --stream --paced --deadline 0.02
 }
 
-# The cases run $rounds times. glibc keeps freed memory for reuse, so idle RSS rises to the
-# high-water mark of what the cases allocate at once and stays there; a leak would make it grow
-# again in every later round. So the RSS check compares the end of the last round with the
-# end of the first.
+# The cases run $rounds times. glibc keeps freed memory for reuse (and returns some of it now
+# and then), so idle RSS rises to the high-water mark of what the cases allocate at once and
+# moves around below it; a leak would raise it again in every later round. So the RSS check
+# compares the highest idle RSS after any case of the last round with that of the first.
 for round in $(seq "$rounds"); do
   round_tag=
   [ "$rounds" -gt 1 ] && round_tag=" (round $round)"
   all_cases
-  round_rss[$round]=$(soak_rss_kb "$server_pid")
 done
 
 end_rss=$(soak_rss_kb "$server_pid")
-first_rss=${round_rss[1]}
+first_rss=${round_max[1]} last_rss=${round_max[$rounds]}
 if [ "$rounds" -gt 1 ] &&
-  awk -v e="$end_rss" -v b="$first_rss" -v m=$rss_margin_pct 'BEGIN {exit !(e > b * (1 + m / 100))}'; then
-  fail+=("idle RSS grew from $((first_rss / 1024)) MB after round 1 to $((end_rss / 1024)) MB after round $rounds")
+  awk -v e="$last_rss" -v b="$first_rss" -v m=$rss_margin_pct 'BEGIN {exit !(e > b * (1 + m / 100))}'; then
+  fail+=("the highest idle RSS grew from $((first_rss / 1024)) MB in round 1 to $((last_rss / 1024)) MB in round $rounds")
 fi
 stop_rc=0
 lipcart_stop "$server_pid" 10 || stop_rc=$?
@@ -185,8 +187,9 @@ uptime_end=$(uptime)
   printf '%s\n' "${rows[@]}"
   echo
   echo "$streams streams per case, ${secs} s each, $rounds round(s); idle RSS after the warm-up load:" \
-    "$(awk -v k="$base_rss" 'BEGIN {printf "%.1f", k / 1024}') MB, after round 1" \
-    "$(awk -v k="$first_rss" 'BEGIN {printf "%.1f", k / 1024}') MB, at the end" \
+    "$(awk -v k="$base_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; highest after a case: round 1" \
+    "$(awk -v k="$first_rss" 'BEGIN {printf "%.1f", k / 1024}') MB, round $rounds" \
+    "$(awk -v k="$last_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; at the end" \
     "$(awk -v k="$end_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; the server stopped with status $stop_rc"
   echo "start: $uptime_start"
   echo "end:   $uptime_end"

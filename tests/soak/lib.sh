@@ -49,12 +49,14 @@ soak_metrics_text() {
 
 # soak_metric NAME: the value of an unlabelled metric (e.g. lipcart_streams_active), or empty
 # when the endpoint does not answer.
-soak_metric() { soak_metrics_text | awk -v n="$1" '$1 == n {printf "%d", $2; exit}'; }
+# (awk reads the whole page: exiting early would SIGPIPE the reader, and with pipefail the
+# caller's `x=$(soak_metric ...)` would then end a `set -e` script.)
+soak_metric() { soak_metrics_text | awk -v n="$1" '$1 == n && !f {printf "%d", $2; f = 1}'; }
 
 # soak_code_count CODE: lipcart_calls_finished_total{code="CODE"}.
 soak_code_count() {
   soak_metrics_text |
-    awk -v c="lipcart_calls_finished_total{code=\"$1\"}" '$1 == c {printf "%d", $2; exit}'
+    awk -v c="lipcart_calls_finished_total{code=\"$1\"}" '$1 == c && !f {printf "%d", $2; f = 1}'
 }
 
 # soak_wait_active_zero SECONDS: polls lipcart_streams_active every 0.1 s; prints the seconds
