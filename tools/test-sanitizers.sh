@@ -4,9 +4,14 @@
 #   asan  build-asan: every target with -fsanitize=address,undefined; the whole ctest suite.
 #   tsan  build-tsan: -fsanitize=thread; the server and client test binaries (the code with
 #         threads), with tests/tsan.supp for Debian's uninstrumented gRPC/absl.
+#   suite DIR  the ctest suite of an existing ASan+UBSan build DIR (CI: build-fuzz, which
+#         tools/fuzz.sh builds with clang, ASan+UBSan and FUZZ_TESTS=ON), under the same options.
 # Any report fails the run (-fno-sanitize-recover=all, halt_on_error). Prints each phase's time.
-# Not in CI (too slow for its budget; docs/reliability.md, "Sanitizers").
-#   tools/test-sanitizers.sh [asan|tsan|all]    (default all)
+# Under ASan only the gtest binaries run (the CLI tests in them run the sanitized lipcart
+# binaries); the shell-driven ctest entries (soak, overload and fault scripts, which assert
+# lateness and RSS that the sanitizer changes, the viewer and export checks) run unsanitized
+# in tools/test.sh.
+#   tools/test-sanitizers.sh [asan|tsan|all|suite DIR]    (default all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 what=${1:-all}
@@ -18,15 +23,40 @@ configure() {  # DIR SANITIZERS
     -DLIPCART_SANITIZE="$2" -DLIPCART_BUILD_BENCHMARKS=OFF >/dev/null
 }
 
+suite() {  # DIR: every gtest binary of a sanitized build, each in one process
+  local t0 b failed=0
+  t0=$(date +%s)
+  export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1
+  export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
+  # One process per binary, not ctest's one per test: each test process would redo the
+  # fixtures (trained test models), which under the sanitizers is most of the time.
+  for b in $(find "$1/tests" -maxdepth 2 -type f -executable -name 'lipcart_*_tests' | sort); do
+    local t1
+    t1=$(date +%s)
+    if "$b" >"$b.sanitizer.log" 2>&1; then
+      phase "  $(basename "$b") ($(grep -c '^\[       OK' "$b.sanitizer.log" || true) passed)" "$t1"
+    else
+      tail -n 60 "$b.sanitizer.log" >&2
+      echo "test-sanitizers: $(basename "$b") FAILED (log: $b.sanitizer.log)" >&2
+      failed=1
+    fi
+  done
+  phase "asan+ubsan tests ($1)" "$t0"
+  return $failed
+}
+
+if [ "$what" = suite ]; then
+  suite "${2:?usage: tools/test-sanitizers.sh suite BUILD_DIR}"
+  exit 0
+fi
+
 if [ "$what" = asan ] || [ "$what" = all ]; then
   t0=$(date +%s)
   configure build-asan address,undefined
   cmake --build build-asan --parallel "$jobs"
   phase "asan build" "$t0"
-  t0=$(date +%s)
-  ASAN_OPTIONS=abort_on_error=1:detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir build-asan --output-on-failure --parallel "$jobs" --timeout 900
-  phase "asan tests" "$t0"
+  suite build-asan
 fi
 
 if [ "$what" = tsan ] || [ "$what" = all ]; then
