@@ -6,18 +6,21 @@
 # of R rounds (default 2); the highest idle RSS after a case of the last round must be within
 # 10% of that of the first (no leak: a leak grows in every round; see the loop below).
 #
-#   tests/soak/faults.sh [--quick] [--streams N] [--rounds R] [--build DIR] [--out DIR]
+#   tests/soak/faults.sh [--quick] [--streams N] [--rounds R] [--only TEXT] [--build DIR]
+#                        [--out DIR]
 #
+# --only TEXT runs only the cases whose name contains TEXT (e.g. --only cancels --rounds 8).
 # --quick (CI): 100 streams, 1 s per case, one round (no RSS check); default 500 streams, 5 s
 # per case.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-streams=500 secs=5 rounds=2 out= build=${LIPCART_BUILD_DIR:-build}
+only= streams=500 secs=5 rounds=2 out= build=${LIPCART_BUILD_DIR:-build}
 while [ $# -gt 0 ]; do
   case $1 in
     --quick) streams=100 secs=1 rounds=1; shift ;;
     --rounds) rounds=$2; shift 2 ;;
+    --only) only=$2; shift 2 ;;
     --streams) streams=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
@@ -110,6 +113,7 @@ expect_only() {
 kill_case() {  # name, flags shown, load flags...: the tester is SIGKILLed mid-stream
   local name=$1 shown=$2
   shift 2
+  [[ "$name" == *"$only"* ]] || return 0
   codes >"$work/codes.before"
   "$CLIENT_BIN" load --server "$ADDR" --phones "$work/utterance.lab" --concurrency "$streams" \
     --duration 60 --json "$@" >/dev/null 2>&1 &
@@ -131,6 +135,7 @@ kill_case() {  # name, flags shown, load flags...: the tester is SIGKILLed mid-s
 case_run() {  # name, expected codes ("-" = none), load flags...
   local name=$1 expect=$2
   shift 2
+  [[ "$name" == *"$only"* ]] || return 0
   codes >"$work/codes.before"
   load "$work/case.json" --duration "$secs" "$@"
   [ "$expect" = - ] && expect=
