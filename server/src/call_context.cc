@@ -2,7 +2,14 @@
 
 namespace lipcart::server {
 
+namespace {
+std::atomic<int> alive_slots{0};
+}  // namespace
+
+int StreamSlot::Alive() { return alive_slots.load(); }
+
 StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
+  alive_slots.fetch_add(1);
   // Reserve first, then check: two racing calls can never both take the last slot.
   const int before = ctx_->active_streams.fetch_add(1);
   acquired_ = before < ctx_->max_concurrent_streams;
@@ -13,7 +20,10 @@ StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
   ctx_->metrics->StreamStarted();
 }
 
-StreamSlot::~StreamSlot() { Release(); }
+StreamSlot::~StreamSlot() {
+  Release();
+  alive_slots.fetch_sub(1);
+}
 
 void StreamSlot::Release() {
   if (!acquired_) return;

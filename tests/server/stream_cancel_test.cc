@@ -74,5 +74,60 @@ TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsIn
               ended);
 }
 
+// Every streaming reactor owns a StreamSlot, so StreamSlot::Alive() counts the reactors gRPC
+// has not deleted yet. Calls cancelled by their client at every stage (before the first
+// chunk, while a REALTIME chunk waits on its alarm, with a write outstanding, with the
+// request stream still open) must all be deleted: a finished reactor that leaked would no
+// longer show in active_streams(), which counts unfinished calls only.
+TEST(Server, ClientCancelsAtAnyPointLeaveNoReactorBehind) {
+  auto t = StartTestServer();
+  const Model& model = testing::SmallSynthesizer()->model();
+  v1::AnimateRequest paced;
+  paced.mutable_options()->set_pacing(v1::PACING_REALTIME);
+  paced.mutable_options()->set_frames_per_chunk(4);
+  testing::AddPhones(model, testing::HelloWorld(model, 20), paced.mutable_phones());
+  v1::AnimateRequest fast = paced;
+  fast.mutable_options()->set_pacing(v1::PACING_AS_FAST_AS_POSSIBLE);
+  v1::AnimateStreamRequest open;
+  *open.mutable_options() = paced.options();
+  testing::AddPhones(model, testing::HelloWorld(model, 2), open.mutable_phones());
+
+  std::vector<std::thread> clients;
+  for (int thread = 0; thread < 6; ++thread) {
+    clients.emplace_back([&, thread] {
+      for (int i = 0; i < 25; ++i) {
+        grpc::ClientContext context;
+        context.set_deadline(std::chrono::system_clock::now() + 10s);
+        const auto cancel_after = std::chrono::milliseconds((i * 7 + thread * 3) % 40);
+        v1::FrameChunk chunk;
+        if (thread % 3 == 2) {
+          auto stream = t.stub->AnimateStream(&context);
+          stream->Write(open);  // never half-closed
+          std::this_thread::sleep_for(cancel_after);
+          context.TryCancel();
+          while (stream->Read(&chunk)) {
+          }
+          (void)stream->Finish();
+        } else {
+          auto reader = t.stub->Animate(&context, thread % 3 == 0 ? paced : fast);
+          if (i % 2 == 0) reader->Read(&chunk);  // and then stop reading
+          std::this_thread::sleep_for(cancel_after);
+          context.TryCancel();
+          while (reader->Read(&chunk)) {
+          }
+          (void)reader->Finish();
+        }
+      }
+    });
+  }
+  for (auto& c : clients) c.join();
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (StreamSlot::Alive() > 0 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(StreamSlot::Alive(), 0) << "reactors not deleted 5 s after their calls ended";
+  EXPECT_EQ(t.server->active_streams(), 0);
+}
+
 }  // namespace
 }  // namespace lipcart::server

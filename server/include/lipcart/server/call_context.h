@@ -39,6 +39,9 @@ class StreamSlot {
   // so holding the slot until then refused a client that never had more calls open than the
   // limit.
   void Release();
+  // Slots alive in this process, acquired or not: one per streaming reactor not yet deleted
+  // (every reactor has one), so tests can check that no finished call is left behind.
+  static int Alive();
 
  private:
   ServiceContext* ctx_;
