@@ -36,6 +36,11 @@ int64_t RssBytes() {
 }
 
 TEST(Animate, AClientThatStopsReadingCostsBoundedMemoryNotTheWholeUtterance) {
+#if defined(__SANITIZE_THREAD__)
+  // TSan's shadow memory grows with every byte the process touches, so RSS would measure the
+  // sanitizer (62 MB for this call), not the server. The plain and ASan builds run it.
+  GTEST_SKIP() << "RSS is not the server's under ThreadSanitizer";
+#endif
   Options options;
   options.limits.max_duration_seconds = 4000;  // room for an hour of speech
   auto t = StartTestServer(options);
