@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `lipcart-client animate` against a real lipcart-server writes byte-for-byte the files that
-# `lipcart synth` writes offline, for .trc and .csv, over Animate and AnimateStream; with
-# --int16 every value is within the documented quantisation bound.
+# `lipcart synth` writes offline, in every track format (.trc .csv .json .c3d .gltf .glb; both
+# go through WriteTrackFile), over Animate and AnimateStream; an unknown --out extension is a
+# clear error; with --int16 every value is within the documented quantisation bound.
 # Usage: cli_matches_synth.sh LIPCART_SERVER LIPCART_CLIENT LIPCART SOURCE_DIR
 set -euo pipefail
 server_bin=$1 client_bin=$2 lipcart_bin=$3 src=$4
@@ -32,7 +33,7 @@ timeout 10 "$client_bin" health --server "$addr" >/dev/null || fail "health is n
 
 # One file name in three directories: a .trc names its own file in its first line.
 mkdir -p "$work/synth" "$work/client" "$work/stream"
-for ext in trc csv; do
+for ext in trc csv json c3d gltf glb; do
   f=hello_world.$ext
   "$lipcart_bin" synth --model "$model" --phones "$phones" --out "$work/synth/$f" >/dev/null
   timeout 30 "$client_bin" animate --server "$addr" --phones "$phones" --out "$work/client/$f" \
@@ -42,6 +43,11 @@ for ext in trc csv; do
   cmp "$work/client/$f" "$work/synth/$f" || fail "animate .$ext differs from lipcart synth"
   cmp "$work/stream/$f" "$work/synth/$f" || fail "animate --stream .$ext differs from lipcart synth"
 done
+
+if "$client_bin" animate --server "$addr" --phones "$phones" --out "$work/x.xyz" 2>"$work/err"; then
+  fail "animate accepted --out x.xyz"
+fi
+grep -q "unknown extension '.xyz'" "$work/err" || fail "no clear error for .xyz: $(cat "$work/err")"
 
 # INT16: per chunk and column the error is at most (max - min) / 131070 of that chunk, which
 # is no more than the whole column's range / 131070; plus 4.8e-7 |v| for the float32 decode

@@ -17,12 +17,3 @@ add_test(NAME Viewer.DrawsMarkersAndMovesTheMouthInHeadlessChromium
                  --lipcart $<TARGET_FILE:lipcart> --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(Viewer.DrawsMarkersAndMovesTheMouthInHeadlessChromium PROPERTIES
                      TIMEOUT 120 SKIP_RETURN_CODE 77)
-
-# lipcart-client animate writes the same export files as lipcart synth (needs the service).
-if(LIPCART_BUILD_SERVICE AND TARGET lipcart-server AND TARGET lipcart-client)
-  add_test(NAME ClientCli.AnimateWritesTheSameExportsAsLipcartSynth
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/client_exports_match_synth.sh
-                   $<TARGET_FILE:lipcart-server> $<TARGET_FILE:lipcart-client>
-                   $<TARGET_FILE:lipcart> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(ClientCli.AnimateWritesTheSameExportsAsLipcartSynth PROPERTIES TIMEOUT 60)
-endif()
