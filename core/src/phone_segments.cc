@@ -56,13 +56,16 @@ bool ParseDecimal(std::string_view token, double* out) {
 std::string FormatFixed(Ticks ticks, Ticks divisor, int decimals) {
   const bool negative = ticks < 0;
   const Ticks a = negative ? -ticks : ticks;
-  std::string out = (negative ? "-" : "") + std::to_string(a / divisor);
+  // Appended, not const char* + std::string: GCC 12 warns falsely (-Wrestrict) on that.
+  std::string out = negative ? "-" : "";
+  out += std::to_string(a / divisor);
   Ticks frac = a % divisor;
   if (frac != 0) {
     std::string digits = std::to_string(frac);
     digits.insert(0, static_cast<size_t>(decimals) - digits.size(), '0');
     while (!digits.empty() && digits.back() == '0') digits.pop_back();
-    out += "." + digits;
+    out += '.';
+    out += digits;
   }
   return out;
 }
