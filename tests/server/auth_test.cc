@@ -432,6 +432,7 @@ TEST(AuthBinaries, TheLoadTesterUsesTheSameConnectionFlags) {
   auto server = StartTestServer(AuthOptions(false, false));
   ASSERT_NE(server.server, nullptr);
   const auto token = Pki().WriteFile("load-token.txt", kGood + "\n");
+  // Two calls, however long they take: under TSan, 0.5 s of load finished none.
   const std::vector<std::string> load = {LIPCART_CLIENT_BIN,
                                          "load",
                                          "--server",
@@ -440,8 +441,10 @@ TEST(AuthBinaries, TheLoadTesterUsesTheSameConnectionFlags) {
                                          Pki().cert("server-ca").string(),
                                          "--concurrency",
                                          "2",
+                                         "--max-calls",
+                                         "2",
                                          "--duration",
-                                         "0.5",
+                                         "60",
                                          "--json"};
   std::string output;
   auto with_token = load;
@@ -450,7 +453,7 @@ TEST(AuthBinaries, TheLoadTesterUsesTheSameConnectionFlags) {
   EXPECT_NE(output.find("\"errors\": {}"), std::string::npos) << output;
   std::smatch ok_calls;
   ASSERT_TRUE(std::regex_search(output, ok_calls, std::regex(R"("calls_ok": (\d+))"))) << output;
-  EXPECT_GT(std::stoi(ok_calls[1].str()), 0) << output;
+  EXPECT_EQ(std::stoi(ok_calls[1].str()), 2) << output;
   EXPECT_EQ(RunToExit(load, &output), 1) << output;
   EXPECT_NE(output.find("UNAUTHENTICATED"), std::string::npos) << output;
 }
