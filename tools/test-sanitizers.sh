@@ -66,7 +66,14 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   phase "tsan build" "$t0"
   t0=$(date +%s)
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
-  build-tsan/tests/server/lipcart_server_tests
-  build-tsan/tests/client/lipcart_client_tests
+  # Left out under TSan (5-20x slower): tests whose assertions are about time, or that make
+  # hundreds of calls: the millisecond-deadline storm, 300 back-to-back calls at a limit of
+  # one (190 s under TSan), cancels at every stage (70 s), and paced lateness. They run in
+  # the plain and ASan suites.
+  build-tsan/tests/server/lipcart_server_tests --gtest_filter="-$(
+    printf '%s:' ServerMetrics.StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid \
+      Server.AClientWhosePreviousCallHasEndedIsNeverRefusedAtALimitOfOne \
+      Server.ClientCancelsAtAnyPointLeaveNoReactorBehind)"
+  build-tsan/tests/client/lipcart_client_tests --gtest_filter=-BaselineTest.PacedLoadReportsSmallLateness
   phase "tsan tests" "$t0"
 fi

@@ -24,7 +24,8 @@ grpc::Status Stream(v1::Animator::Stub* stub, const std::vector<TimedPhone>& pho
                     size_t per_message) {
   const Model& model = SmallSynthesizer()->model();
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  // Generous: 272 s of speech took 12.6 s to stream under TSan.
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
   auto stream = stub->AnimateStream(&context);
   for (size_t i = 0; i < phones.size(); i += per_message) {
     v1::AnimateStreamRequest m;

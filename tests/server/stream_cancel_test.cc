@@ -54,7 +54,11 @@ TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsIn
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + 10s);
     auto stream = t.stub->AnimateStream(&context);
-    ASSERT_TRUE(stream->WritesDone());
+    // Not ASSERT: returning with the storm's threads still joinable would terminate.
+    if (!stream->WritesDone()) {
+      ADD_FAILURE() << "control stream " << i << " broke: " << stream->Finish().error_message();
+      continue;
+    }
     EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   }
   for (auto& th : storm) th.join();
