@@ -68,12 +68,13 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
   # Left out under TSan (5-20x slower): tests whose assertions are about time, or that make
   # hundreds of calls: the millisecond-deadline storm, 300 back-to-back calls at a limit of
-  # one (190 s under TSan), cancels at every stage (70 s), and paced lateness. They run in
-  # the plain and ASan suites.
+  # one (190 s under TSan), cancels at every stage (70 s), 272 s of speech streamed within a
+  # deadline (65 s under TSan), and paced lateness. They run in the plain and ASan suites.
   build-tsan/tests/server/lipcart_server_tests --gtest_filter="-$(
     printf '%s:' ServerMetrics.StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid \
       Server.AClientWhosePreviousCallHasEndedIsNeverRefusedAtALimitOfOne \
-      Server.ClientCancelsAtAnyPointLeaveNoReactorBehind)"
+      Server.ClientCancelsAtAnyPointLeaveNoReactorBehind \
+      Limits.AMessageOverMaxMessageBytesIsRefusedBeforeItIsParsed)"
   build-tsan/tests/client/lipcart_client_tests --gtest_filter=-BaselineTest.PacedLoadReportsSmallLateness
   phase "tsan tests" "$t0"
 fi

@@ -24,7 +24,7 @@ grpc::Status Stream(v1::Animator::Stub* stub, const std::vector<TimedPhone>& pho
                     size_t per_message) {
   const Model& model = SmallSynthesizer()->model();
   grpc::ClientContext context;
-  // Generous: 272 s of speech took 12.6 s to stream under TSan.
+  // Generous for a loaded machine (the TSan job leaves this test out: it needs over 60 s).
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
   auto stream = stub->AnimateStream(&context);
   for (size_t i = 0; i < phones.size(); i += per_message) {
