@@ -94,6 +94,10 @@ Result<std::map<std::string, Param>> ReadParameters(const Reader& r, size_t star
       if (param.type != -1 && param.type != 1 && param.type != 2 && param.type != 4) {
         return r.Error(p, "parameter " + name + " has type " + std::to_string(param.type));
       }
+      // The guide allows at most 7 dimensions; more would also let the element count wrap.
+      if (ndims > 7)
+        return r.Error(p + 1, "parameter " + name + " has " + std::to_string(ndims) +
+                                  " dimensions (at most 7)");
       LIPCART_RETURN_IF_ERROR(r.Need(p + 2, ndims, "a parameter's dimensions"));
       size_t count = 1;
       for (int d = 0; d < ndims; ++d) {
@@ -119,7 +123,11 @@ Result<std::map<std::string, Param>> ReadParameters(const Reader& r, size_t star
   return out;
 }
 
+// Element i of a numeric parameter; NaN when it has no such element (e.g. a dimension of 0).
 double Number(const Param& p, size_t i = 0) {
+  if (p.data.size() < (i + 1) * static_cast<size_t>(std::abs(p.type))) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const Reader r(p.data, "");
   if (p.type == 2) return r.I16(2 * i);
   if (p.type == 4) return r.F32(4 * i);
@@ -141,6 +149,7 @@ Result<MarkerTrack> ParseC3d(std::string_view bytes, std::string_view source) {
     return it == params.end() ? nullptr : &it->second;
   };
   const int points = r.U16(2);
+  if (points == 0) return r.Error(2, "no 3-D points");
   const int analog_per_frame = r.U16(4);
   const int first = r.U16(6), last = r.U16(8);
   const float scale = r.F32(12);

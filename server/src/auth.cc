@@ -94,6 +94,11 @@ Result<TokenSet> ReadTokenFile(const std::string& path, std::vector<std::string>
                                 ": the token file is writable by every user (chmod o-w, "
                                 "or better 600)");
   }
+  if (st.st_mode & S_IWGRP) {
+    return InvalidArgumentError(where +
+                                ": the token file is writable by its group (chmod g-w, "
+                                "or better 600)");
+  }
   if ((st.st_mode & S_IROTH) && warnings != nullptr) {
     warnings->push_back(where + ": the token file is readable by every user (chmod 600)");
   }

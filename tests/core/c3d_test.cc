@@ -154,6 +154,51 @@ TEST(C3dReader, RejectsFilesThatAreNotIntelC3d) {
               HasSubstr("processor type 85; only 84 (Intel) is read"));
 }
 
+// Offset of parameter `name` (its length byte) in the parameter section; npos if absent.
+size_t ParameterAt(const std::string& b, const std::string& name) {
+  for (size_t at = 512 + 4; at + 2 + name.size() < b.size();) {
+    const int len = std::abs(static_cast<int8_t>(b[at]));
+    if (len == 0) break;
+    if (static_cast<int8_t>(b[at + 1]) > 0 && b.compare(at + 2, len, name) == 0) return at;
+    const uint16_t next = Word(b, at + 2 + len);
+    if (next == 0) break;
+    at += 2 + len + next;
+  }
+  return std::string::npos;
+}
+
+TEST(C3dReader, RejectsAFileWithNoPointsInsteadOfLoopingOverEmptyFrames) {
+  auto bytes = FormatC3d(MakeTrack(3, 1));
+  ASSERT_TRUE(bytes.ok());
+  std::string b = *bytes;
+  b[2] = b[3] = 0;  // header word 2: number of 3-D points
+  EXPECT_THAT(ParseC3d(b, "a.c3d").status().message(), HasSubstr("no 3-D points"));
+}
+
+TEST(C3dReader, ARateParameterWithNoElementsIsAnErrorNotARead) {
+  auto bytes = FormatC3d(MakeTrack(3, 1));
+  ASSERT_TRUE(bytes.ok());
+  std::string b = *bytes;
+  const size_t at = ParameterAt(b, "RATE");
+  ASSERT_NE(at, std::string::npos);
+  const size_t type_at = at + 2 + 4 + 2;
+  ASSERT_EQ(static_cast<int8_t>(b[type_at]), 4);  // a float scalar
+  b[type_at + 1] = 1;                             // one dimension ...
+  b[type_at + 2] = 0;                             // ... of size 0: no data at all
+  std::memset(&b[20], 0xff, 4);                   // and no usable header rate either (NaN)
+  EXPECT_THAT(ParseC3d(b, "a.c3d").status().message(), HasSubstr("frame rate is not positive"));
+}
+
+TEST(C3dReader, RejectsMoreThanSevenDimensions) {
+  auto bytes = FormatC3d(MakeTrack(3, 1));
+  ASSERT_TRUE(bytes.ok());
+  std::string b = *bytes;
+  const size_t at = ParameterAt(b, "RATE");
+  ASSERT_NE(at, std::string::npos);
+  b[at + 2 + 4 + 2 + 1] = 8;
+  EXPECT_THAT(ParseC3d(b, "a.c3d").status().message(), HasSubstr("8 dimensions (at most 7)"));
+}
+
 TEST(C3dReader, SurvivesRandomByteCorruption) {
   const auto bytes = FormatC3d(MakeTrack(6, 3));
   ASSERT_TRUE(bytes.ok());

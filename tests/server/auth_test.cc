@@ -98,6 +98,7 @@ TEST_F(TokenFile, EveryBadFileIsRefusedWithItsLineAndNeverTheToken) {
   EXPECT_NE(duplicate.find("line 3: the same token as line 1"), std::string::npos) << duplicate;
   EXPECT_EQ(duplicate.find(kGood), std::string::npos) << duplicate;
   EXPECT_NE(Error(kGood, 0602).find("writable by every user"), std::string::npos);
+  EXPECT_NE(Error(kGood, 0620).find("writable by its group"), std::string::npos);  // umask 002
   auto missing = ReadTokenFile((Pki().dir() / "no-such-file").string(), nullptr);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().message().find("no-such-file: cannot read"), std::string::npos);

@@ -52,7 +52,7 @@ class TokenSet {
 // leading spaces) are ignored; spaces around a token are trimmed. Tokens are
 // kMinTokenBytes..kMaxTokenBytes of RFC 6750 token characters (A-Z a-z 0-9 - . _ ~ + / =).
 // Errors name the file and line (never the token): unreadable, no tokens, a bad character,
-// too short or long, a duplicate, or a world-writable file. `warnings` gets a note when the
+// too short or long, a duplicate, or a file writable by its group or by every user. `warnings` gets a note when the
 // file is readable by every user.
 Result<TokenSet> ReadTokenFile(const std::string& path, std::vector<std::string>* warnings);
 
