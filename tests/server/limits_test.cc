@@ -19,27 +19,19 @@ using testing::HelloWorld;
 using testing::SmallSynthesizer;
 using testing::StartTestServer;
 
-// `phones` as `per_message` phones per AnimateStream message; the final status.
+// `phones` as `per_message` phones per AnimateStream message; the final status. The deadline
+// is generous for a loaded machine (the TSan job leaves the 272 s stream out: it needs > 60 s).
 grpc::Status Stream(v1::Animator::Stub* stub, const std::vector<TimedPhone>& phones,
                     size_t per_message) {
   const Model& model = SmallSynthesizer()->model();
-  grpc::ClientContext context;
-  // Generous for a loaded machine (the TSan job leaves this test out: it needs over 60 s).
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
-  auto stream = stub->AnimateStream(&context);
+  std::vector<v1::AnimateStreamRequest> messages;
   for (size_t i = 0; i < phones.size(); i += per_message) {
-    v1::AnimateStreamRequest m;
+    const auto begin = phones.begin() + static_cast<std::ptrdiff_t>(i);
     const auto end =
         phones.begin() + static_cast<std::ptrdiff_t>(std::min(phones.size(), i + per_message));
-    AddPhones(model, std::vector<TimedPhone>(phones.begin() + static_cast<std::ptrdiff_t>(i), end),
-              m.mutable_phones());
-    if (!stream->Write(m)) break;
+    AddPhones(model, std::vector<TimedPhone>(begin, end), messages.emplace_back().mutable_phones());
   }
-  stream->WritesDone();
-  v1::FrameChunk chunk;
-  while (stream->Read(&chunk)) {
-  }
-  return stream->Finish();
+  return testing::StreamMessages(stub, messages, std::chrono::seconds(60));
 }
 
 TEST(Limits, AMessageOverMaxMessageBytesIsRefusedBeforeItIsParsed) {

@@ -91,6 +91,22 @@ grpc::Status AnimateAll(v1::Animator::Stub* stub, const v1::AnimateRequest& requ
   return reader->Finish();
 }
 
+grpc::Status StreamMessages(v1::Animator::Stub* stub,
+                            const std::vector<v1::AnimateStreamRequest>& messages,
+                            std::chrono::seconds deadline) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + deadline);
+  auto stream = stub->AnimateStream(&context);
+  for (const auto& m : messages) {
+    if (!stream->Write(m)) break;
+  }
+  stream->WritesDone();
+  v1::FrameChunk chunk;
+  while (stream->Read(&chunk)) {
+  }
+  return stream->Finish();
+}
+
 std::vector<float> Concatenate(const std::vector<v1::FrameChunk>& chunks) {
   std::vector<float> out;
   for (const auto& c : chunks) out.insert(out.end(), c.values().begin(), c.values().end());

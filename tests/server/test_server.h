@@ -4,6 +4,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,10 @@ std::vector<client::TimedPhone> ToClientPhones(const Model& model,
 // Runs Animate and collects the chunks; returns the final status.
 grpc::Status AnimateAll(v1::Animator::Stub* stub, const v1::AnimateRequest& request,
                         std::vector<v1::FrameChunk>* chunks);
+// Sends `messages` on one AnimateStream, half-closes, drains the frames; the final status.
+grpc::Status StreamMessages(v1::Animator::Stub* stub,
+                            const std::vector<v1::AnimateStreamRequest>& messages,
+                            std::chrono::seconds deadline = std::chrono::seconds(10));
 // Decodes FLOAT32 chunks into one frame-major vector.
 std::vector<float> Concatenate(const std::vector<v1::FrameChunk>& chunks);
 

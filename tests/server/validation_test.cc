@@ -21,6 +21,7 @@ using ::testing::HasSubstr;
 using testing::HelloWorld;
 using testing::SmallSynthesizer;
 using testing::StartTestServer;
+using testing::StreamMessages;
 
 struct BadCase {
   const char* name;
@@ -117,21 +118,6 @@ TEST(Animate, RejectsEveryBadInputWithTheFieldAndPhoneIndexAndKeepsServing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_EQ(t.server->active_streams(), 0);
-}
-
-grpc::Status StreamMessages(v1::Animator::Stub* stub,
-                            const std::vector<v1::AnimateStreamRequest>& messages) {
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-  auto stream = stub->AnimateStream(&context);
-  for (const auto& m : messages) {
-    if (!stream->Write(m)) break;
-  }
-  stream->WritesDone();
-  v1::FrameChunk chunk;
-  while (stream->Read(&chunk)) {
-  }
-  return stream->Finish();
 }
 
 TEST(AnimateStream, NamesTheCallWidePhoneIndexAndRejectsLateOptions) {
