@@ -69,12 +69,15 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   # Left out under TSan (5-20x slower): tests whose assertions are about time, or that make
   # hundreds of calls: the millisecond-deadline storm, 300 back-to-back calls at a limit of
   # one (190 s under TSan), cancels at every stage (70 s), 272 s of speech streamed within a
-  # deadline (65 s under TSan), and paced lateness. They run in the plain and ASan suites.
+  # deadline (65 s under TSan), paced lateness, REALTIME chunk timing and "refused at once"
+  # (both failed once under TSan on 16 Dec, passed in the run before). They run in the plain and ASan suites.
   build-tsan/tests/server/lipcart_server_tests --gtest_filter="-$(
     printf '%s:' ServerMetrics.StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid \
       Server.AClientWhosePreviousCallHasEndedIsNeverRefusedAtALimitOfOne \
       Server.ClientCancelsAtAnyPointLeaveNoReactorBehind \
-      Limits.AMessageOverMaxMessageBytesIsRefusedBeforeItIsParsed)"
+      Limits.AMessageOverMaxMessageBytesIsRefusedBeforeItIsParsed \
+      Animate.RealtimePacingSendsEachChunkWhenItsFirstFrameIsDue \
+      Server.TheConcurrencyLimitGivesResourceExhaustedAtOnce)"
   build-tsan/tests/client/lipcart_client_tests --gtest_filter=-BaselineTest.PacedLoadReportsSmallLateness
   phase "tsan tests" "$t0"
 fi
