@@ -53,7 +53,8 @@ run_one() {
   if [ -z "$execs" ] || [ "$crashes" != 0 ]; then tail -n 40 "$log" >&2; return 1; fi
 }
 
-rm -rf "$build/artifacts"
+# Only these targets' old findings: another fuzz.sh may be running other targets.
+for t in "${targets[@]}"; do rm -f "$build/artifacts/$t-"*; done
 failed=0
 pids=()
 for t in "${targets[@]}"; do
