@@ -1,13 +1,18 @@
 #include "lipcart/server/metrics.h"
 
+#include <prometheus/client_metric.h>
+#include <prometheus/collectable.h>
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
+#include <prometheus/metric_family.h>
 #include <prometheus/registry.h>
 
 #include <exception>
 #include <vector>
+
+#include "lipcart/server/heap_metrics.h"
 
 namespace lipcart::server {
 
@@ -19,9 +24,30 @@ const char* const kCodeNames[17] = {
     "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
     "DATA_LOSS", "UNAUTHENTICATED"};
 
+// Read at each scrape rather than kept up to date: nothing on the call path pays for it.
+class HeapCollectable : public prometheus::Collectable {
+ public:
+  std::vector<prometheus::MetricFamily> Collect() const override {
+    const HeapUsage heap = ReadHeapUsage();
+    return {Gauge("lipcart_heap_in_use_bytes", "Bytes malloc has handed out and not had back",
+                  heap.in_use_bytes),
+            Gauge("lipcart_heap_free_bytes", "Bytes freed but kept by malloc for reuse",
+                  heap.free_bytes)};
+  }
+
+ private:
+  static prometheus::MetricFamily Gauge(const char* name, const char* help, uint64_t value) {
+    prometheus::ClientMetric metric;
+    metric.gauge.value = static_cast<double>(value);
+    return {name, help, prometheus::MetricType::Gauge, {metric}};
+  }
+};
+
 }  // namespace
 
-Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
+Metrics::Metrics()
+    : registry_(std::make_shared<prometheus::Registry>()),
+      heap_(std::make_shared<HeapCollectable>()) {
   using prometheus::BuildCounter;
   using prometheus::BuildGauge;
   using prometheus::BuildHistogram;
@@ -65,6 +91,7 @@ Status Metrics::Expose(const std::string& address) {
   try {
     exposer_ = std::make_unique<prometheus::Exposer>(address);
     exposer_->RegisterCollectable(registry_);
+    exposer_->RegisterCollectable(heap_);
     const std::vector<int> ports = exposer_->GetListeningPorts();
     port_ = ports.empty() ? 0 : ports.front();
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 #include "lipcart/status.h"
 
 namespace prometheus {
+class Collectable;
 class Counter;
 class Exposer;
 class Gauge;
@@ -42,6 +43,7 @@ class Metrics {
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
+  std::shared_ptr<prometheus::Collectable> heap_;  // lipcart_heap_*_bytes, read per scrape
   std::unique_ptr<prometheus::Exposer> exposer_;
   int port_ = 0;
   prometheus::Gauge* active_ = nullptr;
