@@ -23,7 +23,7 @@ struct FileCloser {
 
 }  // namespace
 
-uint64_t Fnv1a64(std::string_view bytes, uint64_t hash) {
+LIPCART_NO_COVERAGE uint64_t Fnv1a64(std::string_view bytes, uint64_t hash) {
   for (const char c : bytes) {
     hash ^= static_cast<uint8_t>(c);
     hash *= kFnv1a64Prime;

@@ -15,12 +15,20 @@
 
 namespace lipcart {
 
+// For loops that take the same path whatever the bytes (checksums): coverage tracing of their
+// per-byte compare tells a fuzzer nothing, and in the model fuzzer it took half the time.
+#if defined(__clang__)
+#define LIPCART_NO_COVERAGE __attribute__((no_sanitize("coverage")))
+#else
+#define LIPCART_NO_COVERAGE
+#endif
+
 inline constexpr uint64_t kFnv1a64Offset = 0xcbf29ce484222325ULL;
 inline constexpr uint64_t kFnv1a64Prime = 0x100000001b3ULL;
 
 // 64-bit FNV-1a. Every single-byte change of the input changes the result, because each
 // step is a bijection of the running hash.
-uint64_t Fnv1a64(std::string_view bytes, uint64_t hash = kFnv1a64Offset);
+LIPCART_NO_COVERAGE uint64_t Fnv1a64(std::string_view bytes, uint64_t hash = kFnv1a64Offset);
 
 // Little-endian decoding of a buffer known to hold at least 4 or 8 bytes.
 uint32_t LoadLe32(const char* p);

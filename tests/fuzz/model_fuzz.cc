@@ -13,7 +13,8 @@
 
 namespace {
 
-void FixChecksum(std::string* bytes) {
+// Not traced: the loop is the same for every input (see LIPCART_NO_COVERAGE in core).
+__attribute__((no_sanitize("coverage"))) void FixChecksum(std::string* bytes) {
   if (bytes->size() < 20) return;
   uint64_t h = 0xcbf29ce484222325ull;
   const size_t n = bytes->size() - 8;
