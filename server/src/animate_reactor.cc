@@ -2,14 +2,20 @@
 
 namespace lipcart::server {
 
-AnimateReactor::AnimateReactor(ServiceContext* ctx, const v1::AnimateRequest& request)
-    : ctx_(ctx), slot_(ctx), start_(FramePump::Clock::now()) {
+AnimateReactor::AnimateReactor(ServiceContext* ctx, const grpc::CallbackServerContext* call,
+                               const v1::AnimateRequest& request)
+    : ctx_(ctx),
+      call_(call),
+      counter_(ctx->metrics, call),
+      slot_(ctx),
+      start_(FramePump::Clock::now()) {
   std::lock_guard lock(mu_);
   if (!slot_.acquired()) {
     FinishLocked(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                               "the server is at its limit of " +
                                   std::to_string(ctx_->max_concurrent_streams) +
-                                  " concurrent streams; retry later"));
+                                  " concurrent streams; retry later"),
+                 /*refusal=*/true);
     return;
   }
   if (Status started = Start(request); !started.ok()) {
@@ -39,7 +45,7 @@ Status AnimateReactor::Start(const v1::AnimateRequest& request) {
 }
 
 void AnimateReactor::SendNextLocked() {
-  if (cancelled_) return FinishLocked(grpc::Status::CANCELLED);
+  if (cancelled_) return FinishLocked(EndedStatus(*call_));
   if (pump_->last_sent()) return FinishLocked(grpc::Status::OK);
   const auto delay = pump_->BuildChunk();
   if (delay <= FramePump::Clock::duration::zero()) return WriteLocked();
@@ -59,14 +65,12 @@ void AnimateReactor::OnAlarm(bool ok) {
   alarm_pending_ = false;
   // A write's completion needs mu_, so the reactor outlives this lock on that path.
   if (ok && !cancelled_) return WriteLocked();
-  if (finish_called_) return;
-  finish_called_ = true;
-  ctx_->metrics->CallFinished(grpc::StatusCode::CANCELLED);
-  slot_.Release();
+  const grpc::Status status = EndedStatus(*call_);
+  if (!TakeFinishLocked(status)) return;
   // The alarm is not a reaction: OnDone may delete `this` as soon as Finish is called, so
   // the lock must be released first.
   lock.unlock();
-  Finish(grpc::Status::CANCELLED);
+  Finish(status);
 }
 
 void AnimateReactor::OnWriteDone(bool ok) {
@@ -83,19 +87,32 @@ void AnimateReactor::OnCancel() {
     cancelled_ = true;
     cancel_alarm = alarm_pending_;
     // With a write or alarm outstanding, its completion finishes the call instead.
-    if (!write_pending_ && !alarm_pending_) FinishLocked(grpc::Status::CANCELLED);
+    if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus(*call_));
   }
   // Outside the lock: the alarm's callback (ok = false) takes it. OnDone cannot run before
   // OnCancel returns, so `this` is still alive here.
   if (cancel_alarm) alarm_.Cancel();
 }
 
-void AnimateReactor::FinishLocked(const grpc::Status& status) {
-  if (finish_called_) return;
+bool AnimateReactor::TakeFinishLocked(const grpc::Status& status, bool refusal) {
+  if (finish_called_) return false;
   finish_called_ = true;
-  ctx_->metrics->CallFinished(status.error_code());
+  counter_.Finished(status, refusal);
   slot_.Release();  // before the status can reach the client (see StreamSlot::Release)
-  Finish(status);
+  return true;
+}
+
+void AnimateReactor::FinishLocked(const grpc::Status& status, bool refusal) {
+  if (TakeFinishLocked(status, refusal)) Finish(status);
+}
+
+void AnimateReactor::OnDone() {
+  {
+    // Every reaction has returned, but the counter was last written under mu_.
+    std::lock_guard lock(mu_);
+    counter_.Count();
+  }
+  delete this;
 }
 
 }  // namespace lipcart::server

@@ -4,13 +4,18 @@ namespace lipcart::server {
 
 AnimateStreamReactor::AnimateStreamReactor(ServiceContext* ctx,
                                            const grpc::CallbackServerContext* call)
-    : ctx_(ctx), call_(call), slot_(ctx), start_(FramePump::Clock::now()) {
+    : ctx_(ctx),
+      call_(call),
+      counter_(ctx->metrics, call),
+      slot_(ctx),
+      start_(FramePump::Clock::now()) {
   std::lock_guard lock(mu_);
   if (!slot_.acquired()) {
     FinishLocked(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
                               "the server is at its limit of " +
                                   std::to_string(ctx_->max_concurrent_streams) +
-                                  " concurrent streams; retry later"));
+                                  " concurrent streams; retry later"),
+                 /*refusal=*/true);
     return;
   }
   StartRead(&request_);
@@ -20,15 +25,17 @@ void AnimateStreamReactor::OnReadDone(bool ok) {
   std::lock_guard lock(mu_);
   if (finish_called_ || cancelled_ || error_) return;
   if (!ok) {
-    if (CallEnded()) {
+    if (CallEnded(*call_)) {
       // Not a half-close: taking it for one reported a stream cancelled (or out of time)
       // before its first message as INVALID_ARGUMENT ("phones: empty"), and rendered the
       // rest of a cancelled utterance. OnCancel may come later; it then does nothing.
       cancelled_ = true;
-      if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus());
+      if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus(*call_));
       return;
     }
-    // The client half-closed.
+    // The client half-closed, or its reset came before gRPC marked the call cancelled and
+    // before the server's deadline. The second is then finished as a half-close, but its
+    // status never reaches the client, and OnDone counts it as cancelled.
     input_done_ = true;
     if (Status s = HandleHalfClose(); !s.ok()) return FailLocked(s);
     return MaybeSendLocked();
@@ -74,7 +81,7 @@ void AnimateStreamReactor::FailLocked(const Status& status) {
 
 void AnimateStreamReactor::MaybeSendLocked() {
   if (finish_called_ || write_pending_ || alarm_pending_ || error_ || !pump_) return;
-  if (cancelled_) return FinishLocked(EndedStatus());
+  if (cancelled_) return FinishLocked(EndedStatus(*call_));
   if (pump_->last_sent()) return FinishLocked(grpc::Status::OK);
   if (!pump_->HasChunk()) return;  // wait for more phones
   const auto delay = pump_->BuildChunk();
@@ -102,7 +109,7 @@ void AnimateStreamReactor::OnAlarm(bool ok) {
   alarm_pending_ = false;
   // A write's completion needs mu_, so the reactor outlives this lock on that path.
   if (ok && !cancelled_ && !error_) return WriteLocked();
-  const grpc::Status status = error_ ? *error_ : EndedStatus();
+  const grpc::Status status = error_ ? *error_ : EndedStatus(*call_);
   if (!TakeFinishLocked(status)) return;
   // The alarm is not a reaction: OnDone may delete `this` once Finish is called.
   lock.unlock();
@@ -115,33 +122,31 @@ void AnimateStreamReactor::OnCancel() {
     std::lock_guard lock(mu_);
     cancelled_ = true;
     cancel_alarm = alarm_pending_;
-    if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus());
+    if (!write_pending_ && !alarm_pending_) FinishLocked(EndedStatus(*call_));
   }
   // OnDone cannot run before OnCancel returns, so `this` is alive here.
   if (cancel_alarm) alarm_.Cancel();
 }
 
-bool AnimateStreamReactor::CallEnded() const {
-  return call_->IsCancelled() || call_->deadline() <= std::chrono::system_clock::now();
-}
-
-grpc::Status AnimateStreamReactor::EndedStatus() const {
-  if (call_->deadline() <= std::chrono::system_clock::now()) {
-    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded");
-  }
-  return grpc::Status::CANCELLED;
-}
-
-bool AnimateStreamReactor::TakeFinishLocked(const grpc::Status& status) {
+bool AnimateStreamReactor::TakeFinishLocked(const grpc::Status& status, bool refusal) {
   if (finish_called_) return false;
   finish_called_ = true;
-  ctx_->metrics->CallFinished(status.error_code());
+  counter_.Finished(status, refusal);
   slot_.Release();  // before the status can reach the client (see StreamSlot::Release)
   return true;
 }
 
-void AnimateStreamReactor::FinishLocked(const grpc::Status& status) {
-  if (TakeFinishLocked(status)) Finish(status);
+void AnimateStreamReactor::FinishLocked(const grpc::Status& status, bool refusal) {
+  if (TakeFinishLocked(status, refusal)) Finish(status);
+}
+
+void AnimateStreamReactor::OnDone() {
+  {
+    // Every reaction has returned, but the counter was last written under mu_.
+    std::lock_guard lock(mu_);
+    counter_.Count();
+  }
+  delete this;
 }
 
 }  // namespace lipcart::server

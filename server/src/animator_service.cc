@@ -67,7 +67,7 @@ grpc::ServerUnaryReactor* AnimatorService::GetModelInfo(grpc::CallbackServerCont
 
 grpc::ServerWriteReactor<v1::FrameChunk>* AnimatorService::Animate(
     grpc::CallbackServerContext* context, const v1::AnimateRequest* request) {
-  return new AnimateReactor(ctx_, *request);
+  return new AnimateReactor(ctx_, context, *request);
 }
 
 grpc::ServerBidiReactor<v1::AnimateStreamRequest, v1::FrameChunk>* AnimatorService::AnimateStream(

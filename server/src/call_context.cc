@@ -1,5 +1,7 @@
 #include "lipcart/server/call_context.h"
 
+#include <algorithm>
+
 namespace lipcart::server {
 
 namespace {
@@ -30,6 +32,45 @@ void StreamSlot::Release() {
   acquired_ = false;
   ctx_->active_streams.fetch_sub(1);
   ctx_->metrics->StreamEnded();
+}
+
+grpc::StatusCode CountedCode(const CallEnd& end) {
+  if (!end.cancelled) return end.finished;
+  const auto timeout = std::max(end.deadline - end.accepted, std::chrono::system_clock::duration{});
+  const auto slack =
+      kDeadlineSlack + std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                           timeout * kDeadlineRoundingFraction);
+  // A deadline of "never" is time_point::max(): subtracting from it cannot overflow.
+  return end.deadline - slack <= end.now ? grpc::StatusCode::DEADLINE_EXCEEDED
+                                         : grpc::StatusCode::CANCELLED;
+}
+
+grpc::Status EndedStatus(const grpc::ServerContextBase& call) {
+  if (call.deadline() <= std::chrono::system_clock::now()) {
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED, "deadline exceeded");
+  }
+  return grpc::Status::CANCELLED;
+}
+
+bool CallEnded(const grpc::ServerContextBase& call) {
+  return call.IsCancelled() || call.deadline() <= std::chrono::system_clock::now();
+}
+
+void CallCounter::Finished(const grpc::Status& status, bool refusal) {
+  finished_ = status.error_code();
+  refused_ = refusal;
+  if (refused_) metrics_->CallFinished(grpc::StatusCode::RESOURCE_EXHAUSTED);
+}
+
+void CallCounter::Count() const {
+  if (refused_) return;  // counted by Finished
+  CallEnd end;
+  end.finished = finished_;
+  end.cancelled = call_->IsCancelled();
+  end.accepted = accepted_;
+  end.deadline = call_->deadline();
+  end.now = std::chrono::system_clock::now();
+  metrics_->CallFinished(CountedCode(end));
 }
 
 FramePump::FramePump(ServiceContext* ctx, CallConfig config,

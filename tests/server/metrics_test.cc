@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "http_get.h"
+#include "lipcart/server/call_context.h"
 #include "test_server.h"
 
 namespace lipcart::server {
@@ -64,17 +65,14 @@ TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
             grpc::StatusCode::INVALID_ARGUMENT);
   const int calls = ok_calls + 1;
 
-  // Reactors (and their stream slots) are released just after the client sees the status,
-  // so poll, bounded, until the active gauge is back to its old value.
-  std::string after;
+  // A call is counted in its reactor's OnDone, which gRPC runs just after the client sees the
+  // status, so poll, bounded, until every reactor has been deleted.
   const auto deadline = std::chrono::steady_clock::now() + 2s;
-  do {
-    after = HttpGet(port, "/metrics");
-    if (PrometheusSample(after, "lipcart_streams_active") ==
-        PrometheusSample(before, "lipcart_streams_active"))
-      break;
+  while (StreamSlot::Alive() > 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(10ms);
-  } while (std::chrono::steady_clock::now() < deadline);
+  }
+  EXPECT_EQ(StreamSlot::Alive(), 0) << "reactors not deleted 2 s after their calls ended";
+  const std::string after = HttpGet(port, "/metrics");
   ASSERT_FALSE(after.empty());
 
   auto delta = [&](const std::string& series) {

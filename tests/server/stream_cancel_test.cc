@@ -2,16 +2,24 @@
 // message is not a half-close: gRPC fails the server's pending read in both cases, sometimes
 // before OnCancel. Taking the failed read for a half-close counted such calls as
 // INVALID_ARGUMENT ("phones: empty"); tests/soak/faults.sh's deadline storm found 23,003 of
-// them in 5 s. Only streams that really half-close with no message may count so.
+// them in 5 s. Only streams that really half-close with no message may count so. The client's
+// reset can also reach the server before gRPC marks the call cancelled and before the
+// server's copy of the deadline (the client's plus the network's latency) has passed, so the
+// failed read still looks like a half-close (0.3% of a 20 ms AnimateStream storm): the
+// reactors therefore count a call in OnDone, where IsCancelled() says whether the client
+// ever got the status the server sent.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "http_get.h"
+#include "lipcart/server/call_context.h"
 #include "test_server.h"
 
 namespace lipcart::server {
@@ -22,8 +30,26 @@ using testing::HttpGet;
 using testing::PrometheusSample;
 using testing::StartTestServer;
 
+const char* const kCodes[] = {
+    "OK",        "CANCELLED",      "UNKNOWN",           "INVALID_ARGUMENT",   "DEADLINE_EXCEEDED",
+    "NOT_FOUND", "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+    "ABORTED",   "OUT_OF_RANGE",   "UNIMPLEMENTED",     "INTERNAL",           "UNAVAILABLE",
+    "DATA_LOSS", "UNAUTHENTICATED"};
+
 double Code(const std::string& page, const char* code) {
   return PrometheusSample(page, std::string("lipcart_calls_finished_total{code=\"") + code + "\"}");
+}
+
+// /metrics once every reactor has been deleted: calls are counted in OnDone, which gRPC runs
+// after the client has its status, so a scrape right after the calls can miss the last ones.
+// Bounded: 5 s, then whatever the page says.
+std::string SettledMetrics(const testing::TestServer& t) {
+  const auto end = std::chrono::steady_clock::now() + 5s;
+  while (StreamSlot::Alive() > 0 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(StreamSlot::Alive(), 0) << "reactors not deleted 5 s after their calls ended";
+  return HttpGet(t.server->metrics_port(), "/metrics");
 }
 
 TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid) {
@@ -37,14 +63,27 @@ TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsIn
   // A storm: 8 threads, each opening streams that send nothing and run out of time in a few
   // milliseconds, so the server sees the deadline while its first read is pending.
   std::vector<std::thread> storm;
+  std::atomic<int> storm_calls{0}, not_deadline{0};
+  auto storm_call = [&](std::chrono::milliseconds deadline) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + deadline);
+    auto stream = t.stub->AnimateStream(&context);
+    ++storm_calls;
+    if (stream->Finish().error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) ++not_deadline;
+  };
   for (int thread = 0; thread < 8; ++thread) {
     storm.emplace_back([&, thread] {
-      for (int i = 0; i < 60; ++i) {
-        grpc::ClientContext context;
-        context.set_deadline(std::chrono::system_clock::now() +
-                             std::chrono::milliseconds(2 + (i + thread) % 8));
-        auto stream = t.stub->AnimateStream(&context);
-        (void)stream->Finish();
+      for (int i = 0; i < 60; ++i) storm_call(std::chrono::milliseconds(2 + (i + thread) % 8));
+    });
+  }
+  // And streams whose deadline is just over a second: gRPC's timeout header rounds such a
+  // timeout up to the next 10 ms, so the server's copy of the deadline is up to 9 ms later
+  // than the client's. The client's reset then reaches the server well before that deadline,
+  // as it does over a real network, and only IsCancelled() can tell it from a half-close.
+  for (int thread = 0; thread < 40; ++thread) {
+    storm.emplace_back([&, thread] {
+      for (int i = 0; i < 2; ++i) {
+        storm_call(std::chrono::milliseconds(1001 + (i * 40 + thread) % 8));
       }
     });
   }
@@ -62,20 +101,30 @@ TEST(ServerMetrics, StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsIn
     EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   }
   for (auto& th : storm) th.join();
-  const auto drain_end = std::chrono::steady_clock::now() + 5s;
-  while (t.server->active_streams() > 0 && std::chrono::steady_clock::now() < drain_end) {
-    std::this_thread::sleep_for(5ms);
-  }
+  const std::string after = SettledMetrics(t);
+  ASSERT_FALSE(after.empty());
   ASSERT_EQ(t.server->active_streams(), 0);
 
-  const std::string after = HttpGet(t.server->metrics_port(), "/metrics");
-  EXPECT_EQ(Code(after, "INVALID_ARGUMENT") - Code(before, "INVALID_ARGUMENT"), kEmpty);
-  // The storm's calls that reached a reactor count as what ended them.
-  const double ended = (Code(after, "DEADLINE_EXCEEDED") - Code(before, "DEADLINE_EXCEEDED")) +
-                       (Code(after, "CANCELLED") - Code(before, "CANCELLED"));
+  auto delta = [&](const char* code) { return Code(after, code) - Code(before, code); };
+  // The control calls' clients all saw INVALID_ARGUMENT, so the server counts those 20 and
+  // nothing else: a storm call counted INVALID_ARGUMENT is a status no client ever got.
+  EXPECT_EQ(delta("INVALID_ARGUMENT") - kEmpty, 0)
+      << "storm calls counted INVALID_ARGUMENT (their clients got DEADLINE_EXCEEDED)";
+  // Every storm client got DEADLINE_EXCEEDED, so the storm's calls that reached a reactor
+  // count as that: not CANCELLED (the one-second calls all were, before OnDone counted them
+  // with kDeadlineSlack), and as nothing else.
+  EXPECT_EQ(not_deadline.load(), 0) << "of " << storm_calls.load() << " storm calls";
+  const double ended = delta("DEADLINE_EXCEEDED");
   EXPECT_GT(ended, 0) << after;
-  std::printf("storm: %.0f calls reached the server and ended DEADLINE_EXCEEDED or CANCELLED\n",
-              ended);
+  EXPECT_LE(ended, storm_calls.load());
+  EXPECT_EQ(delta("CANCELLED"), 0) << "storm calls counted CANCELLED (their clients got "
+                                      "DEADLINE_EXCEEDED)";
+  double all = 0;
+  for (const char* code : kCodes) all += delta(code);
+  EXPECT_EQ(all, ended + kEmpty) << after;
+  std::printf("storm: %d calls, %.0f reached the server: DEADLINE_EXCEEDED %.0f, CANCELLED %.0f\n",
+              storm_calls.load(), delta("DEADLINE_EXCEEDED") + delta("CANCELLED"),
+              delta("DEADLINE_EXCEEDED"), delta("CANCELLED"));
 }
 
 // Every streaming reactor owns a StreamSlot, so StreamSlot::Alive() counts the reactors gRPC

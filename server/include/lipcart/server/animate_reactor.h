@@ -16,20 +16,28 @@ namespace lipcart::server {
 
 class AnimateReactor final : public grpc::ServerWriteReactor<v1::FrameChunk> {
  public:
-  AnimateReactor(ServiceContext* ctx, const v1::AnimateRequest& request);
+  // `call` outlives the reactor (gRPC deletes the context after OnDone).
+  AnimateReactor(ServiceContext* ctx, const grpc::CallbackServerContext* call,
+                 const v1::AnimateRequest& request);
 
   void OnWriteDone(bool ok) override;
   void OnCancel() override;
-  void OnDone() override { delete this; }
+  // Counts the call (see CallCounter: only now is it known whether the client got the
+  // status) and deletes the reactor.
+  void OnDone() override;
 
  private:
   Status Start(const v1::AnimateRequest& request);
   void SendNextLocked();
   void WriteLocked();
   void OnAlarm(bool ok);
-  void FinishLocked(const grpc::Status& status);
+  void FinishLocked(const grpc::Status& status, bool refusal = false);
+  // FinishLocked for non-reactions (the alarm): the caller must unlock before Finish.
+  bool TakeFinishLocked(const grpc::Status& status, bool refusal = false);
 
   ServiceContext* ctx_;
+  const grpc::CallbackServerContext* call_;
+  CallCounter counter_;
   StreamSlot slot_;
   const FramePump::Clock::time_point start_;
   std::mutex mu_;

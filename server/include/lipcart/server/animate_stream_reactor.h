@@ -28,7 +28,9 @@ class AnimateStreamReactor final
   void OnReadDone(bool ok) override;
   void OnWriteDone(bool ok) override;
   void OnCancel() override;
-  void OnDone() override { delete this; }
+  // Counts the call (see CallCounter: only now is it known whether the client got the
+  // status) and deletes the reactor.
+  void OnDone() override;
 
  private:
   Status HandleMessage();
@@ -37,19 +39,13 @@ class AnimateStreamReactor final
   void MaybeSendLocked();
   void WriteLocked();
   void OnAlarm(bool ok);
-  void FinishLocked(const grpc::Status& status);
+  void FinishLocked(const grpc::Status& status, bool refusal = false);
   // FinishLocked for non-reactions (the alarm): the caller must unlock before Finish.
-  bool TakeFinishLocked(const grpc::Status& status);
-  // Whether the call has ended under the reactor (client cancel, deadline, lost connection)
-  // rather than the client half-closing: gRPC fails the pending read in both cases, and may
-  // do so before OnCancel runs.
-  bool CallEnded() const;
-  // The outcome of a call that ended under the reactor, for the metrics (the client has its
-  // own status already): DEADLINE_EXCEEDED once the deadline has passed, else CANCELLED.
-  grpc::Status EndedStatus() const;
+  bool TakeFinishLocked(const grpc::Status& status, bool refusal = false);
 
   ServiceContext* ctx_;
   const grpc::CallbackServerContext* call_;
+  CallCounter counter_;
   StreamSlot slot_;
   const FramePump::Clock::time_point start_;
   std::mutex mu_;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <grpcpp/alarm.h>
+#include <grpcpp/server_context.h>
 #include <grpcpp/support/status.h>
 
 #include <atomic>
@@ -46,6 +47,70 @@ class StreamSlot {
  private:
   ServiceContext* ctx_;
   bool acquired_ = false;
+};
+
+// How a streaming call ended, as the server knows it in OnDone: what lipcart_calls_finished_total
+// counts it under is decided from this by CountedCode.
+struct CallEnd {
+  grpc::StatusCode finished = grpc::StatusCode::UNKNOWN;  // the status the reactor passed to Finish
+  // ServerContextBase::IsCancelled() in OnDone, where it is settled (gRPC runs OnDone only
+  // after the call's close-on-server op): the call failed before the status reached the
+  // client (client cancel or deadline, lost connection), so the client never got `finished`.
+  bool cancelled = false;
+  std::chrono::system_clock::time_point accepted;  // when the reactor was created
+  std::chrono::system_clock::time_point deadline;  // the server's copy of the call's deadline
+  std::chrono::system_clock::time_point now;       // when OnDone ran
+};
+
+// A cancelled call still counts as DEADLINE_EXCEEDED this long before the server's copy of its
+// deadline. A client whose deadline passes resets the stream and reports DEADLINE_EXCEEDED
+// itself; the server cannot tell that reset from a TryCancel, and its copy of the deadline is
+// later than the client's, by (a) the request's one-way latency minus the reset's (the two
+// mostly cancel out; this covers their jitter and scheduling on a loaded machine), plus
+// (b) kDeadlineRoundingFraction below. A client that cancels on purpose within this window of
+// its deadline is counted DEADLINE_EXCEEDED: the price of never counting a deadline CANCELLED.
+inline constexpr std::chrono::milliseconds kDeadlineSlack{20};
+// (b): gRPC sends the timeout in the grpc-timeout header rounded up to 3 significant digits
+// (exact to the millisecond under 1 s, to 10 ms under 10 s, to 100 ms under 100 s, ...), at
+// most 1% of the timeout, and the server's deadline is its own clock at the header plus that.
+inline constexpr double kDeadlineRoundingFraction = 0.01;
+
+// The code lipcart_calls_finished_total counts a streaming call under: the status its client
+// got, as far as the server can know it. A cancelled call is DEADLINE_EXCEEDED from
+// kDeadlineSlack + kDeadlineRoundingFraction * (deadline - accepted) before its deadline on,
+// else CANCELLED, whatever it was finished with; any other call is what it was finished with.
+grpc::StatusCode CountedCode(const CallEnd& end);
+
+// The status a reactor gives Finish for a call that ended under it (the client has its own
+// status; CountedCode decides what is counted): DEADLINE_EXCEEDED once the deadline has
+// passed, else CANCELLED.
+grpc::Status EndedStatus(const grpc::ServerContextBase& call);
+// Whether the call has ended under the reactor (client cancel, deadline, lost connection)
+// rather than the client half-closing: gRPC fails a pending read in both cases, and may do so
+// before OnCancel runs (and before IsCancelled() is true: CountedCode in OnDone covers that).
+bool CallEnded(const grpc::ServerContextBase& call);
+
+// One streaming call's entry in lipcart_calls_finished_total. Reactors own one, tell it what
+// they pass to Finish (under their mutex), and call Count in OnDone.
+class CallCounter {
+ public:
+  // `call` outlives the reactor (gRPC deletes the context after OnDone).
+  CallCounter(Metrics* metrics, const grpc::ServerContextBase* call)
+      : metrics_(metrics), call_(call), accepted_(std::chrono::system_clock::now()) {}
+  // `refusal`: RESOURCE_EXHAUSTED at the concurrency limit, before any work. That is the
+  // server's own decision, counted at once and as itself even if the client has gone
+  // (tests/soak/overload.sh matches the server's refusals against its testers' as soon as
+  // the testers have exited).
+  void Finished(const grpc::Status& status, bool refusal = false);
+  // Counts a call that was not refused, by CountedCode. Only meaningful in OnDone.
+  void Count() const;
+
+ private:
+  Metrics* metrics_;
+  const grpc::ServerContextBase* call_;
+  std::chrono::system_clock::time_point accepted_;
+  grpc::StatusCode finished_ = grpc::StatusCode::UNKNOWN;
+  bool refused_ = false;
 };
 
 // The outgoing half of a streaming call: the synthesis stream, the one chunk being built or
