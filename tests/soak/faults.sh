@@ -3,8 +3,10 @@
 # calls, client cancels, deadline storms. After each case the server must be healthy (SERVING;
 # Animate and AnimateStream of the sample give identical frames, and the same as before the
 # faults), and lipcart_streams_active must be back to 0 within 10 s. Every case runs in each
-# of R rounds (default 2); the highest idle RSS after a case of the last round must be within
-# 10% of that of the first (no leak: a leak grows in every round; see the loop below).
+# of R rounds (default 2); the highest heap in use (lipcart_heap_in_use_bytes) after a case of
+# the last round may exceed that of the first by less than 32 bytes per call the server
+# finished in between (no leak: see the loop below). Idle RSS is reported too, not checked:
+# glibc keeps freed memory for reuse, and RSS says nothing about what is still in use.
 #
 #   tests/soak/faults.sh [--quick] [--streams N] [--rounds R] [--only TEXT] [--build DIR]
 #                        [--out DIR]
@@ -27,8 +29,9 @@ while [ $# -gt 0 ]; do
     *) echo "faults.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
   esac
 done
-rss_margin_pct=10
-declare -a round_max
+# glibc's smallest chunk on 64-bit: losing any allocation on every call's path costs at least this.
+leak_bytes_per_call=32
+declare -a round_max round_heap
 
 source tools/lib/server.sh
 source tests/soak/lib.sh
@@ -52,6 +55,7 @@ echo "faults: $streams streams per case, ${secs} s per case; server on $ADDR; $u
 
 # Server-side outcomes (lipcart_calls_finished_total by code), as CODE=n for nonzero deltas.
 codes() { soak_metrics_text | sed -n 's/^lipcart_calls_finished_total{code="\([A-Z_]*\)"} \([0-9.e+]*\)/\1 \2/p' | sort; }
+calls_finished() { codes | awk '{s += $2} END {printf "%d", s}'; }
 code_delta() {  # before-file after-file
   join -a 2 -e 0 -o 0,1.2,2.2 "$1" "$2" |
     awk '{d = $3 - $2; if (d > 0) printf "%s%s %d", (n++ ? ", " : ""), $1, d} END {if (!n) printf "none"}'
@@ -71,6 +75,7 @@ load "$work/warmup.json" --paced --frames-per-chunk 8 --duration "$secs" --ramp 
 soak_wait_active_zero 10 >/dev/null || true
 sleep 0.5
 base_rss=$(soak_rss_kb "$server_pid")
+base_heap=$(soak_metric lipcart_heap_in_use_bytes)
 
 fail=()
 rows=()
@@ -83,12 +88,15 @@ check() {
     fail+=("$name: $(cat "$work/check.err")")
   fi
   codes >"$work/codes.after"
-  local rss
+  local rss heap
   rss=$(soak_rss_kb "$server_pid")
+  heap=$(soak_metric lipcart_heap_in_use_bytes)
   [ "$rss" -gt "${round_max[$round]:-0}" ] && round_max[$round]=$rss
-  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(awk -v k="$rss" 'BEGIN {printf "%.1f", k / 1024}') |")
+  [ "${heap:-0}" -gt "${round_heap[$round]:-0}" ] && round_heap[$round]=$heap
+  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(mb "$((rss * 1024))") | $(mb "${heap:-0}") |")
   echo "faults: $name: streams 0 after $drain s, health $health"
 }
+mb() { awk -v b="$1" 'BEGIN {printf "%.1f", b / 1048576}'; }
 # outcome JSON: "N calls: ok A, cut off or cancelled C, errors CODE n, ..." from the report.
 outcome() {
   local j e nerr started ok
@@ -166,19 +174,30 @@ all_cases() {
 
 # The cases run $rounds times. glibc keeps freed memory for reuse (and returns some of it now
 # and then), so idle RSS rises to the high-water mark of what the cases allocate at once and
-# moves around below it; a leak would raise it again in every later round. So the RSS check
-# compares the highest idle RSS after any case of the last round with that of the first.
+# moves around below it. The heap in use (what malloc has handed out and not had back) does
+# not: a leak raises it in every round. So the check compares the highest heap in use after
+# any case of the last round with that of the first.
 for round in $(seq "$rounds"); do
   round_tag=
   [ "$rounds" -gt 1 ] && round_tag=" (round $round)"
   all_cases
+  if [ "$round" = 1 ]; then calls_round1=$(calls_finished); fi
 done
 
 end_rss=$(soak_rss_kb "$server_pid")
-first_rss=${round_max[1]} last_rss=${round_max[$rounds]}
-if [ "$rounds" -gt 1 ] &&
-  awk -v e="$last_rss" -v b="$first_rss" -v m=$rss_margin_pct 'BEGIN {exit !(e > b * (1 + m / 100))}'; then
-  fail+=("the highest idle RSS grew from $((first_rss / 1024)) MB in round 1 to $((last_rss / 1024)) MB in round $rounds")
+end_heap=$(soak_metric lipcart_heap_in_use_bytes)
+first_rss=${round_max[1]:-0} last_rss=${round_max[$rounds]:-0}
+first_heap=${round_heap[1]:-0} last_heap=${round_heap[$rounds]:-0}
+if [ "$rounds" -gt 1 ]; then
+  if [ "$first_heap" = 0 ]; then
+    fail+=("the server reports no lipcart_heap_in_use_bytes (a sanitizer build?), so no leak check")
+  else
+    later_calls=$(($(calls_finished) - calls_round1))
+    per_call=$(awk -v e="$last_heap" -v b="$first_heap" -v n="$later_calls" \
+      'BEGIN {printf "%.2f", (n > 0 ? (e - b) / n : 0)}')
+    awk -v p="$per_call" -v m=$leak_bytes_per_call 'BEGIN {exit !(p >= m)}' &&
+      fail+=("the highest heap in use grew from $(mb "$first_heap") MB in round 1 to $(mb "$last_heap") MB in round $rounds: $per_call bytes per call over $later_calls calls")
+  fi
 fi
 stop_rc=0
 lipcart_stop "$server_pid" 10 || stop_rc=$?
@@ -187,15 +206,16 @@ server_pid=
 uptime_end=$(uptime)
 
 {
-  echo "| case | command | client side | server finished (by code) | streams 0 after (s) | healthy, frames match | idle RSS MB |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| case | command | client side | server finished (by code) | streams 0 after (s) | healthy, frames match | idle RSS MB | heap in use MB |"
+  echo "|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
-  echo "$streams streams per case, ${secs} s each, $rounds round(s); idle RSS after the warm-up load:" \
-    "$(awk -v k="$base_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; highest after a case: round 1" \
-    "$(awk -v k="$first_rss" 'BEGIN {printf "%.1f", k / 1024}') MB, round $rounds" \
-    "$(awk -v k="$last_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; at the end" \
-    "$(awk -v k="$end_rss" 'BEGIN {printf "%.1f", k / 1024}') MB; the server stopped with status $stop_rc"
+  echo "$streams streams per case, ${secs} s each, $rounds round(s); after the warm-up load:" \
+    "idle RSS $(mb $((base_rss * 1024))) MB, heap in use $(mb "${base_heap:-0}") MB; highest after a case:" \
+    "round 1 RSS $(mb $((first_rss * 1024))) MB, heap $(mb "$first_heap") MB; round $rounds RSS" \
+    "$(mb $((last_rss * 1024))) MB, heap $(mb "$last_heap") MB; at the end RSS" \
+    "$(mb $((end_rss * 1024))) MB, heap $(mb "${end_heap:-0}") MB; heap growth after round 1:" \
+    "${per_call:-n/a} bytes per call over ${later_calls:-0} calls; the server stopped with status $stop_rc"
   echo "start: $uptime_start"
   echo "end:   $uptime_end"
 } | tee "$work/summary.md"

@@ -80,6 +80,15 @@ soak_wait_active_zero() {
 # soak_rss_kb PID: VmRSS in kB (empty if the process is gone).
 soak_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null; }
 
+# soak_cpu_ticks PID: user + system CPU time of a process, in clock ticks (getconf CLK_TCK);
+# empty if the process is gone. (Field 2, the name, may hold blanks: count from its ')'.)
+soak_cpu_ticks() {
+  sed 's/^.*) //' "/proc/$1/stat" 2>/dev/null | awk '{print $12 + $13}'
+}
+
+# soak_busy_ticks: CPU time all cores spent not idle since boot, in clock ticks.
+soak_busy_ticks() { awk '$1 == "cpu" {print $2 + $3 + $4 + $7 + $8 + $9}' /proc/stat; }
+
 # soak_load1: the 1-minute load average.
 soak_load1() { cut -d' ' -f1 /proc/loadavg; }
 

@@ -3,7 +3,8 @@
 # already open keep their lateness.
 #
 #   tests/soak/overload.sh [--limit L] [--phase S] [--chunk F] [--burst-concurrency C]
-#                          [--burst-calls N] [--storm] [--margin-ms M] [--build DIR] [--out DIR]
+#                          [--burst-calls N] [--storm] [--storm-nice N] [--margin-ms M]
+#                          [--build DIR] [--out DIR]
 #
 # Starts lipcart-server with --max-streams L and opens L REALTIME streams (`lipcart-client
 # load --paced`, one utterance longer than the run, so no call ends and no slot frees up).
@@ -12,7 +13,10 @@
 # arrives (C/2 Animate and C/2 AnimateStream, from new tester processes, so on new
 # connections): clients retrying each second. With --storm, instead, C calls at a time are
 # each restarted as soon as they are refused, until N calls or the phase ends: a tight retry
-# loop that keeps both cores busy. Fails when:
+# loop that keeps both cores busy. --storm-nice N runs the burst testers under `nice -n N`:
+# on one machine they compete for the CPU with the server and with the tester that measures
+# the open streams, which a storm from other hosts would not. The summary gives the CPU time
+# the server, the open-stream tester and the rest of the machine used in the burst. Fails when:
 #   - a burst call gets anything but RESOURCE_EXHAUSTED, or the refusals' p99 (call start to
 #     status, on the client, channels connected first) is 250 ms or more ("at once": no call
 #     waits for a slot, which would take until the end of the run);
@@ -22,7 +26,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-storm=0 limit=200 phase=10 chunk=8 burst_c=200 burst_n=20000 margin=5 out= build=${LIPCART_BUILD_DIR:-build}
+storm=0 storm_nice=0 limit=200 phase=10 chunk=8 burst_c=200 burst_n=20000 margin=5 out= build=${LIPCART_BUILD_DIR:-build}
 while [ $# -gt 0 ]; do
   case $1 in
     --limit) limit=$2; shift 2 ;;
@@ -32,6 +36,7 @@ while [ $# -gt 0 ]; do
     --burst-calls) burst_n=$2; shift 2 ;;
     --margin-ms) margin=$2; shift 2 ;;
     --storm) storm=1; shift ;;
+    --storm-nice) storm_nice=$2; shift 2 ;;
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     *) echo "overload.sh: unknown argument '$1' (see the header of $0)" >&2; exit 2 ;;
@@ -69,7 +74,9 @@ echo "overload: limit $limit, $limit REALTIME streams ($chunk frames/chunk), pha
   >"$work/streams.json" 2>"$work/streams.err" &
 main_pid=$!
 pids+=("$main_pid")
-sleep $((2 * phase))
+sleep "$phase"
+cpu_quiet0=$(soak_cpu_ticks "$server_pid")
+sleep "$phase"
 active_before=$(soak_metric lipcart_streams_active)
 half=$((burst_c / 2 > 0 ? burst_c / 2 : 1))
 # One burst process per RPC kind and wave: waves of C calls once a second (clients retrying
@@ -77,9 +84,11 @@ half=$((burst_c / 2 > 0 ? burst_c / 2 : 1))
 burst() {  # kind, output file, load flags
   local extra=()
   [ "$1" = stream ] && extra=(--stream)
-  "$CLIENT_BIN" load --server "$ADDR" "${extra[@]}" --phones "$work/utterance.lab" --paced \
+  nice -n "$storm_nice" "$CLIENT_BIN" load --server "$ADDR" "${extra[@]}" --phones "$work/utterance.lab" --paced \
     --concurrency "$half" --json "${@:3}" >"$2" 2>"$2.err"
 }
+cpu_server0=$(soak_cpu_ticks "$server_pid") cpu_main0=$(soak_cpu_ticks "$main_pid")
+cpu_all0=$(soak_busy_ticks) burst_t0=$(date +%s.%N)
 if [ "$storm" = 1 ]; then
   for kind in animate stream; do
     burst "$kind" "$work/burst-$kind-1.json" --duration "$phase" --max-calls $((burst_n / 2)) &
@@ -96,6 +105,11 @@ else
 fi
 main_rc=0
 for p in "${pids[@]:1}"; do wait "$p" || true; done
+# CPU seconds in the burst (until its last tester ended), by who used them.
+cpu_server=$(($(soak_cpu_ticks "$server_pid") - cpu_server0))
+cpu_main=$(($(soak_cpu_ticks "$main_pid") - cpu_main0))
+cpu_rest=$(($(soak_busy_ticks) - cpu_all0 - cpu_server - cpu_main))
+burst_s=$(awk -v a="$burst_t0" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}')
 wait "$main_pid" || main_rc=$?
 pids=()
 uptime_end=$(uptime)
@@ -176,6 +190,16 @@ server_pid=
   echo "open-stream errors: $(soak_errors "$main" | sed 's/^$/none/'); burst p99 - max(quiet, after) p99 =" \
     "$(awk -v q="$ref_p99" -v b="$burst_p99" 'BEGIN {printf "%.2f", b - q}') ms (margin $margin ms);" \
     "server RESOURCE_EXHAUSTED $server_refused; active streams 0 in $drain s"
+  # The server's cost of the refusals: its CPU in the burst minus what the open streams
+  # alone took at the quiet phase's rate.
+  per_refusal_us=$(awk -v b="$cpu_server" -v q0="$cpu_quiet0" -v q1="$cpu_server0" -v p="$phase" \
+    -v s="$burst_s" -v n="$refused" -v k="$(getconf CLK_TCK)" \
+    'BEGIN {printf "%.0f", (n > 0 ? (b - (q1 - q0) / p * s) / k / n * 1e6 : 0)}')
+  secs() { awk -v t="$1" -v k="$(getconf CLK_TCK)" 'BEGIN {printf "%.2f", t / k}'; }
+  echo "CPU in the burst ($burst_s s wall on $(nproc) cores; burst testers at nice $storm_nice):" \
+    "server $(secs "$cpu_server") s (quiet phase: $(secs $((cpu_server0 - cpu_quiet0))) s in $phase s;" \
+    "$per_refusal_us us per refusal above that), open-stream tester $(secs "$cpu_main") s," \
+    "everything else (mostly the burst testers) $(secs "$cpu_rest") s"
   echo "start: $uptime_start"
   echo "end:   $uptime_end"
 } | tee "$work/summary.md"
