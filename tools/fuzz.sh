@@ -44,11 +44,15 @@ run_one() {
   local execs rate crashes
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log")
-  crashes=$(ls "$build/artifacts" | grep -c "^$t-" || true)
+  crashes=$(ls "$build/artifacts" | grep -cE "^$t-(crash|timeout|leak|oom)-" || true)
+  # A slow unit (over 10 s once) is reported, not failed: a paused or starved process makes
+  # them too. Rerun it to tell: `$build/tests/fuzz/fuzz_$t FILE`.
+  local slow
+  slow=$(ls "$build/artifacts" | grep -c "^$t-slow-unit-" || true)
   local took
   took=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$log")
-  printf 'fuzz %-17s %10s execs %7s exec/s %5ss  crashes+timeouts+leaks: %s\n' \
-    "$t" "${execs:-?}" "${rate:-?}" "${took:-?}" "$crashes"
+  printf 'fuzz %-17s %10s execs %7s exec/s %5ss  crashes+timeouts+leaks: %s  slow units: %s\n' \
+    "$t" "${execs:-?}" "${rate:-?}" "${took:-?}" "$crashes" "$slow"
   # No final stats means the fuzzer died (a crash prints its report instead).
   if [ -z "$execs" ] || [ "$crashes" != 0 ]; then tail -n 40 "$log" >&2; return 1; fi
 }
