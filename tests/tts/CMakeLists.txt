@@ -5,7 +5,7 @@ if(NOT TARGET lipcart_render)
   return()
 endif()
 add_executable(lipcart_tts_tests adapters_test.cc frame_renderer_test.cc say_cli_test.cc
-                                 say_test_util.cc wav_test.cc)
+                                 say_test_util.cc subprocess_test.cc wav_test.cc)
 target_link_libraries(lipcart_tts_tests PRIVATE lipcart::tts lipcart::render lipcart::core
                                         GTest::gtest_main lipcart_warnings)
 target_compile_definitions(lipcart_tts_tests PRIVATE

@@ -6,7 +6,6 @@
 
 #include "lipcart/phone_set.h"
 #include "lipcart/tts/phones.h"
-#include "lipcart/tts/subprocess.h"
 #include "lipcart/tts/tts.h"
 #include "say_test_util.h"
 
@@ -197,24 +196,6 @@ TEST(MapToModelPhones, MapsFestivalRadioPhonesAndPau) {
   EXPECT_EQ((*m)[0].label, "sil");
   EXPECT_EQ((*m)[1].label, "hh");
   EXPECT_EQ((*m)[3].label, "sil");
-}
-
-TEST(Subprocess, CapturesOutputAndSurvivesAChildThatClosesItsStdin) {
-  auto p = Subprocess::Start({"/bin/sh", "-c", "echo out; echo err >&2; exec 0<&-; exit 7"});
-  ASSERT_TRUE(p.ok()) << p.status().ToString();
-  ::usleep(100'000);  // let the child exit, so the write below meets a closed pipe
-  const std::string big(1 << 20, 'x');
-  EXPECT_FALSE((*p)->Write(big).ok());  // EPIPE reported, no SIGPIPE
-  const ProcessOutput out = (*p)->Wait(10.0);
-  EXPECT_EQ(out.exit_code, 7);
-  EXPECT_EQ(out.stdout_text, "out\n");
-  EXPECT_EQ(out.StderrTail(), "err");
-}
-
-TEST(Subprocess, KillsAChildThatOutlivesTheTimeout) {
-  auto out = RunProcess({"/bin/sleep", "30"}, "", 0.2);
-  ASSERT_TRUE(out.ok());
-  EXPECT_TRUE(out->timed_out);
 }
 
 }  // namespace

@@ -69,7 +69,7 @@ Status EncodeVideo(const MarkerTrack& track, const std::filesystem::path& wav,
                                          "-movflags",
                                          "+faststart",
                                          mp4.string()};
-  auto process = tts::Subprocess::Start(argv);
+  auto process = tts::Subprocess::Start(argv, options.timeout_s);
   if (!process.ok()) {
     return NotFoundError("video: " + process.status().message() +
                          " (install ffmpeg, or pass its path)");
@@ -83,7 +83,7 @@ Status EncodeVideo(const MarkerTrack& track, const std::filesystem::path& wav,
         std::string_view(reinterpret_cast<const char*>(image.rgb.data()), image.rgb.size()));
     if (!write_status.ok()) break;
   }
-  const tts::ProcessOutput out = (*process)->Wait(options.timeout_s);
+  const tts::ProcessOutput out = (*process)->Wait();
   if (out.timed_out) {
     return InternalError("video: ffmpeg did not finish in " + std::to_string(options.timeout_s) +
                          " s");

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -58,7 +59,11 @@ std::string ProcessOutput::StderrTail(int max_lines) const {
   return stderr_text.substr(start, end - start);
 }
 
-Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::string>& argv) {
+Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::string>& argv,
+                                                      double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>(timeout_s));
   if (argv.empty() || argv[0].empty()) return InvalidArgumentError("no program to run");
   int in[2], out[2], err[2];
   if (::pipe2(in, O_CLOEXEC) != 0) return IoError("pipe: " + std::string(std::strerror(errno)));
@@ -99,7 +104,10 @@ Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::str
     const std::string where = argv[0].find('/') == std::string::npos ? " (looked up on PATH)" : "";
     return NotFoundError("cannot run '" + argv[0] + "'" + where + ": " + std::strerror(rc));
   }
+  // Non-blocking, so that Write can give up at the deadline instead of blocking in write().
+  ::fcntl(in[1], F_SETFL, ::fcntl(in[1], F_GETFL) | O_NONBLOCK);
   auto p = std::unique_ptr<Subprocess>(new Subprocess());
+  p->deadline_ = deadline;
   p->pid_ = pid;
   p->stdin_fd_ = in[1];
   p->stdout_fd_ = out[0];
@@ -121,12 +129,25 @@ Status Subprocess::Write(std::string_view data) {
   Status status;
   while (!data.empty()) {
     const ssize_t n = ::write(stdin_fd_, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
+    if (n >= 0) {
+      data.remove_prefix(static_cast<size_t>(n));
+      continue;
+    }
+    if (errno == EINTR) continue;
+    if (errno != EAGAIN) {
       status = IoError("writing to the child's stdin: " + std::string(std::strerror(errno)));
       break;
     }
-    data.remove_prefix(static_cast<size_t>(n));
+    // The pipe is full: wait until the child reads, or the deadline.
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline_ - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      status = IoError("writing to the child's stdin: it read nothing more before the deadline (" +
+                       std::to_string(data.size()) + " bytes left)");
+      break;
+    }
+    pollfd fd{stdin_fd_, POLLOUT, 0};
+    ::poll(&fd, 1, static_cast<int>(std::min<int64_t>(left.count(), 1000)));  // then retry
   }
   if (!status.ok()) {
     // Consume the SIGPIPE raised by the failed write before unblocking it.
@@ -139,12 +160,10 @@ Status Subprocess::Write(std::string_view data) {
   return status;
 }
 
-ProcessOutput Subprocess::Wait(double timeout_s) {
+ProcessOutput Subprocess::Wait() {
   ProcessOutput result;
   CloseFd(&stdin_fd_);
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(timeout_s));
+  const auto deadline = deadline_;
   int wstatus = 0;
   while (true) {
     const pid_t r = ::waitpid(pid_, &wstatus, WNOHANG);
@@ -186,11 +205,11 @@ Subprocess::~Subprocess() {
 
 Result<ProcessOutput> RunProcess(const std::vector<std::string>& argv, std::string_view input,
                                  double timeout_s) {
-  auto p = Subprocess::Start(argv);
+  auto p = Subprocess::Start(argv, timeout_s);
   if (!p.ok()) return p.status();
   // A child that does not read its stdin is not an error here; its exit status says more.
   if (!input.empty()) (void)(*p)->Write(input);
-  return (*p)->Wait(timeout_s);
+  return (*p)->Wait();
 }
 
 }  // namespace lipcart::tts

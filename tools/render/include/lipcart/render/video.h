@@ -19,7 +19,7 @@ struct VideoOptions {
   std::string preset = "veryfast";  // libx264 preset
   int crf = 23;                     // libx264 quality (0..51, lower is better)
   int audio_kbps = 128;             // AAC bit rate
-  double timeout_s = 600.0;         // ffmpeg is killed after this long
+  double timeout_s = 600.0;         // s from ffmpeg's start, frames piped in included; then killed
   RenderOptions render;
 };
 
