@@ -1,5 +1,6 @@
 // lipcart-server: binds flags and environment variables to server::Options, starts the
-// server, and drains it on SIGTERM/SIGINT. All behaviour lives in lipcart_server.
+// server, drains it on SIGTERM/SIGINT, and reloads the token file on SIGHUP. All behaviour lives in
+// lipcart_server.
 #include <absl/synchronization/mutex.h>
 #include <spdlog/spdlog.h>
 
@@ -14,9 +15,11 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
+volatile std::sig_atomic_t g_reload = 0;
 
-// Only sets a flag: everything else is unsafe in a signal handler.
+// Only set flags: everything else is unsafe in a signal handler.
 extern "C" void OnSignal(int) { g_stop = 1; }
+extern "C" void OnHangup(int) { g_reload = 1; }
 
 }  // namespace
 
@@ -91,6 +94,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);
+  std::signal(SIGHUP, OnHangup);  // reload the token file (and never end the server)
 
   auto server = lipcart::server::Server::BuildAndStart(o);
   if (!server.ok()) {
@@ -98,7 +102,15 @@ int main(int argc, char** argv) {
     return server.status().code() == lipcart::StatusCode::kInvalidArgument ? 2 : 1;
   }
   // The main thread polls the flag; a 100 ms tick is invisible next to a 10 s grace.
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (g_reload) {
+      g_reload = 0;
+      if (lipcart::Status s = (*server)->ReloadTokens(); !s.ok()) {
+        spdlog::error("SIGHUP: {}", s.ToString());
+      }
+    }
+  }
   spdlog::info("signal received");
   (*server)->Shutdown();
   return 0;

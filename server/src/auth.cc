@@ -141,7 +141,20 @@ Result<TokenSet> ReadTokenFile(const std::string& path, std::vector<std::string>
 
 BearerTokenProcessor::BearerTokenProcessor(TokenSet tokens, AuthExemptions exemptions,
                                            Metrics* metrics)
-    : tokens_(std::move(tokens)), exemptions_(exemptions), metrics_(metrics) {}
+    : tokens_(std::make_shared<const TokenSet>(std::move(tokens))),
+      exemptions_(exemptions),
+      metrics_(metrics) {}
+
+void BearerTokenProcessor::ReplaceTokens(TokenSet tokens) {
+  auto next = std::make_shared<const TokenSet>(std::move(tokens));
+  std::lock_guard lock(mu_);
+  tokens_.swap(next);  // the old set is freed outside the lock, by `next`
+}
+
+std::shared_ptr<const TokenSet> BearerTokenProcessor::Tokens() const {
+  std::lock_guard lock(mu_);
+  return tokens_;
+}
 
 bool BearerTokenProcessor::Exempt(std::string_view path) const {
   if (exemptions_.health && path.substr(0, kExemptHealth.size()) == kExemptHealth) return true;
@@ -178,7 +191,7 @@ grpc::Status BearerTokenProcessor::Process(const InputMetadata& auth_metadata,
     if (!StartsWithCaseInsensitive(value, kScheme)) {
       refused = grpc::Status(grpc::StatusCode::UNAUTHENTICATED,
                              "the authorization metadata is not 'Bearer <token>'");
-    } else if (!tokens_.Contains(Trim(value.substr(kScheme.size())))) {
+    } else if (!Tokens()->Contains(Trim(value.substr(kScheme.size())))) {
       refused = grpc::Status(grpc::StatusCode::UNAUTHENTICATED, "invalid bearer token");
     } else {
       consumed_auth_metadata->emplace("authorization", std::string(value));

@@ -28,8 +28,9 @@ Result<std::string> ReadPemFile(const std::string& path, const char* what) {
   return ss.str();
 }
 
-Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Options& options,
-                                                             Metrics* metrics) {
+// With --auth-tokens, `*processor` is set to the token check, kept for ReloadTokens.
+Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(
+    const Options& options, Metrics* metrics, std::shared_ptr<BearerTokenProcessor>* processor) {
   if (options.auth_tokens_path.empty() &&
       (options.auth_exempt_health || options.auth_exempt_reflection)) {
     return InvalidArgumentError(
@@ -72,9 +73,10 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const Options& opti
     spdlog::info("bearer tokens required ({} accepted){}{}", tokens->size(),
                  options.auth_exempt_health ? "; health exempt" : "",
                  options.auth_exempt_reflection ? "; reflection exempt" : "");
-    credentials->SetAuthMetadataProcessor(std::make_shared<BearerTokenProcessor>(
+    *processor = std::make_shared<BearerTokenProcessor>(
         std::move(tokens).value(),
-        AuthExemptions{options.auth_exempt_health, options.auth_exempt_reflection}, metrics));
+        AuthExemptions{options.auth_exempt_health, options.auth_exempt_reflection}, metrics);
+    credentials->SetAuthMetadataProcessor(*processor);
   }
   return credentials;
 }
@@ -111,7 +113,7 @@ Status Server::Start() {
   if (!options_.metrics_address.empty()) {
     LIPCART_RETURN_IF_ERROR(metrics_.Expose(options_.metrics_address));
   }
-  auto credentials = Credentials(options_, &metrics_);
+  auto credentials = Credentials(options_, &metrics_, &token_processor_);
   if (!credentials.ok()) return credentials.status();
 
   // Both are process-wide switches that must be set before any builder runs.
@@ -145,6 +147,24 @@ Status Server::Start() {
     spdlog::info("metrics on http://{}/metrics (port {})", options_.metrics_address,
                  metrics_.port());
   }
+  return Status::Ok();
+}
+
+Status Server::ReloadTokens() {
+  if (!token_processor_) {
+    return FailedPreconditionError(
+        "no --auth-tokens file was given, so there is nothing to reload");
+  }
+  std::vector<std::string> warnings;
+  auto tokens = ReadTokenFile(options_.auth_tokens_path, &warnings);
+  if (!tokens.ok()) {
+    return Status(tokens.status().code(),
+                  tokens.status().message() + " (the tokens loaded before stay in force)");
+  }
+  for (const auto& w : warnings) spdlog::warn("{}", w);
+  const size_t n = tokens->size();
+  token_processor_->ReplaceTokens(std::move(tokens).value());
+  spdlog::info("bearer tokens reloaded from {} ({} accepted)", options_.auth_tokens_path, n);
   return Status::Ok();
 }
 

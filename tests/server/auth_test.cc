@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <future>
 #include <regex>
 #include <string>
@@ -279,6 +280,37 @@ TEST(BearerAuth, EveryMethodNeedsAnAcceptedTokenAndRefusalsDoNotStopTheServer) {
   EXPECT_EQ(refused_after - (std::isnan(refused_before) ? 0 : refused_before), 15.0);
 }
 
+TEST(BearerAuth, ReloadingTheTokenFileSwapsTheTokensAndABadFileKeepsTheOldOnes) {
+  ASSERT_EQ(Pki().error(), "");
+  Options options = AuthOptions(false, false);
+  options.auth_tokens_path = Pki().WriteFile("rotating-tokens.txt", kGood + "\n").string();
+  auto server = StartTestServer(options);
+  ASSERT_NE(server.server, nullptr);
+  const int port = server.server->port();
+  EXPECT_TRUE(TlsClient(port, kGood).Info().ok());
+  EXPECT_EQ(TlsClient(port, kOther).Info().status().code(), client::Code::kUnauthenticated);
+
+  Pki().WriteFile("rotating-tokens.txt", kOther + "\n");
+  ASSERT_TRUE(server.server->ReloadTokens().ok());
+  EXPECT_EQ(TlsClient(port, kGood).Info().status().code(), client::Code::kUnauthenticated);
+  EXPECT_TRUE(TlsClient(port, kOther).Info().ok());
+
+  // A bad file: an error naming it and the line, and the tokens in force stay.
+  Pki().WriteFile("rotating-tokens.txt", kOther + "\nabc\n");
+  const Status bad = server.server->ReloadTokens();
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.message().find("rotating-tokens.txt line 2"), std::string::npos) << bad.message();
+  EXPECT_NE(bad.message().find("stay in force"), std::string::npos) << bad.message();
+  EXPECT_TRUE(TlsClient(port, kOther).Info().ok());
+  EXPECT_EQ(TlsClient(port, kGood).Info().status().code(), client::Code::kUnauthenticated);
+}
+
+TEST(BearerAuth, AServerWithoutATokenFileHasNothingToReload) {
+  auto server = StartTestServer(Options{});
+  ASSERT_NE(server.server, nullptr);
+  EXPECT_EQ(server.server->ReloadTokens().code(), StatusCode::kFailedPrecondition);
+}
+
 TEST(BearerAuth, HealthAndReflectionNeedNoTokenOnlyWhenExempted) {
   ASSERT_EQ(Pki().error(), "");
   for (const bool health_exempt : {false, true}) {
@@ -457,6 +489,50 @@ TEST(AuthBinaries, TheLoadTesterUsesTheSameConnectionFlags) {
   EXPECT_EQ(std::stoi(ok_calls[1].str()), 2) << output;
   EXPECT_EQ(RunToExit(load, &output), 1) << output;
   EXPECT_NE(output.find("UNAUTHENTICATED"), std::string::npos) << output;
+}
+
+TEST(AuthBinaries, SighupMakesTheRunningServerReloadItsTokenFile) {
+  ASSERT_EQ(Pki().error(), "");
+  const auto tokens = Pki().WriteFile("sighup-tokens.txt", kGood + "\n");
+  std::string error;
+  auto child = Subprocess::Spawn(
+      {LIPCART_SERVER_BIN, "--listen", "127.0.0.1:0", "--model",
+       LIPCART_SOURCE_DIR "/models/default/model.lcm", "--tls-cert", Pki().cert("server").string(),
+       "--tls-key", Pki().key("server").string(), "--auth-tokens", tokens.string()},
+      &error);
+  ASSERT_NE(child, nullptr) << error;
+  static const std::regex kListening(R"(listening on \S+ \(port (\d+),)");
+  std::smatch m;
+  std::string output;
+  ASSERT_TRUE(child->WaitForOutput(
+      [&](const std::string& s) {
+        output = s;
+        return std::regex_search(output, m, kListening);
+      },
+      20s))
+      << child->output();
+  const int port = std::stoi(m[1].str());
+  EXPECT_TRUE(TlsClient(port, kGood).Info().ok());
+
+  Pki().WriteFile("sighup-tokens.txt", kOther + "\n");
+  ASSERT_TRUE(child->Signal(SIGHUP));
+  ASSERT_TRUE(child->WaitForOutput(
+      [](const std::string& s) { return s.find("bearer tokens reloaded") != std::string::npos; },
+      10s))
+      << child->output();
+  EXPECT_EQ(TlsClient(port, kGood).Info().status().code(), client::Code::kUnauthenticated);
+  EXPECT_TRUE(TlsClient(port, kOther).Info().ok());
+
+  // A bad file is logged, and the server keeps running with the tokens it had.
+  Pki().WriteFile("sighup-tokens.txt", "abc\n");
+  ASSERT_TRUE(child->Signal(SIGHUP));
+  ASSERT_TRUE(child->WaitForOutput(
+      [](const std::string& s) { return s.find("SIGHUP: ") != std::string::npos; }, 10s))
+      << child->output();
+  EXPECT_NE(child->output().find("sighup-tokens.txt line 1"), std::string::npos) << child->output();
+  EXPECT_TRUE(TlsClient(port, kOther).Info().ok());
+  ASSERT_TRUE(child->Signal(SIGTERM));
+  EXPECT_EQ(child->WaitExit(20s), std::optional<int>(0)) << child->output();
 }
 
 }  // namespace

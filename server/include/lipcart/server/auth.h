@@ -10,6 +10,8 @@
 #include <grpcpp/security/auth_metadata_processor.h>
 
 #include <array>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -52,8 +54,8 @@ class TokenSet {
 // leading spaces) are ignored; spaces around a token are trimmed. Tokens are
 // kMinTokenBytes..kMaxTokenBytes of RFC 6750 token characters (A-Z a-z 0-9 - . _ ~ + / =).
 // Errors name the file and line (never the token): unreadable, no tokens, a bad character,
-// too short or long, a duplicate, or a file writable by its group or by every user. `warnings` gets a note when the
-// file is readable by every user.
+// too short or long, a duplicate, or a file writable by its group or by every user. `warnings` gets
+// a note when the file is readable by every user.
 Result<TokenSet> ReadTokenFile(const std::string& path, std::vector<std::string>* warnings);
 
 // The methods an exempt service's calls have: "/grpc.health.v1.Health/",
@@ -80,8 +82,15 @@ class BearerTokenProcessor final : public grpc::AuthMetadataProcessor {
   // Whether a call to `path` ("/package.Service/Method") needs no token.
   bool Exempt(std::string_view path) const;
 
+  // Swaps in a new set (token rotation without a restart): calls checked from now on use it;
+  // a check already running finishes with the set it started with.
+  void ReplaceTokens(TokenSet tokens);
+
  private:
-  TokenSet tokens_;
+  std::shared_ptr<const TokenSet> Tokens() const;
+
+  mutable std::mutex mu_;  // guards tokens_ (the pointer; a set is never changed in place)
+  std::shared_ptr<const TokenSet> tokens_;
   AuthExemptions exemptions_;
   Metrics* metrics_;
 };

@@ -20,6 +20,8 @@
 
 namespace lipcart::server {
 
+class BearerTokenProcessor;
+
 class Server {
  public:
   // Loads the models named by `options`, then starts serving.
@@ -35,6 +37,11 @@ class Server {
   int metrics_port() const { return metrics_.port(); }
   const ModelRegistry& registry() const { return registry_; }
   int active_streams() const { return context_.active_streams.load(); }
+
+  // Reads the --auth-tokens file again and swaps its tokens in (rotation without a restart;
+  // lipcart-server does this on SIGHUP). On any error the tokens in force stay, and the error
+  // names the file and line; FailedPrecondition when the server has no token file.
+  Status ReloadTokens();
 
   // Health NOT_SERVING, no new calls; open calls get `grace` to finish, then are cancelled.
   // Returns once every call has ended. Safe to call more than once.
@@ -53,6 +60,7 @@ class Server {
   ServiceContext context_;
   std::unique_ptr<AnimatorService> service_;
   std::unique_ptr<grpc::Server> server_;
+  std::shared_ptr<BearerTokenProcessor> token_processor_;  // null without --auth-tokens
   int port_ = 0;
   std::mutex shutdown_mu_;
   bool shut_down_ = false;
