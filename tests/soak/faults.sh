@@ -3,16 +3,17 @@
 # calls, client cancels, deadline storms. After each case the server must be healthy (SERVING;
 # Animate and AnimateStream of the sample give identical frames, and the same as before the
 # faults), and lipcart_streams_active must be back to 0 within 10 s. Every case runs in each
-# of R rounds (default 2); the highest heap in use (lipcart_heap_in_use_bytes) after a case of
-# the last round may exceed that of the first by less than 32 bytes per call the server
-# finished in between (no leak: see the loop below). Idle RSS is reported too, not checked:
+# of R rounds (default 2); the heap in use (lipcart_heap_in_use_bytes) after each case in the
+# last round may exceed that after the same case in round 1 by less than 32 bytes per call
+# that case finished in between, and the highest of each round likewise over all calls (no
+# leak: see the loop below). Idle RSS is reported too, not checked:
 # glibc keeps freed memory for reuse, and RSS says nothing about what is still in use.
 #
 #   tests/soak/faults.sh [--quick] [--streams N] [--rounds R] [--only TEXT] [--build DIR]
 #                        [--out DIR]
 #
 # --only TEXT runs only the cases whose name contains TEXT (e.g. --only cancels --rounds 8).
-# --quick (CI): 100 streams, 1 s per case, one round (no RSS check); default 500 streams, 5 s
+# --quick (CI): 100 streams, 1 s per case, one round (no leak check); default 500 streams, 5 s
 # per case.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -32,6 +33,10 @@ done
 # glibc's smallest chunk on 64-bit: losing any allocation on every call's path costs at least this.
 leak_bytes_per_call=32
 declare -a round_max round_heap
+# Per case (its name without the round): heap in use after it in round 1 and in the last
+# round, and the calls it finished after round 1, for a per-case bound on a per-call leak.
+declare -A case_heap1 case_heap_last case_calls case_order
+n_cases=0
 
 source tools/lib/server.sh
 source tests/soak/lib.sh
@@ -48,14 +53,21 @@ cleanup() {
 trap cleanup EXIT
 
 soak_utterance "$work/utterance.lab" 44  # 59.8 s: no call ends by itself during a case
+# Without glibc's per-thread caches (tcache), for this server only: chunks a thread keeps
+# for reuse count as in use, and those caches fill slowly over many calls (+120 bytes per
+# call at first, still +26 after 900 calls, on a server that loses nothing: flat to within
+# 1 byte per call with the cache off), which would read as a leak.
+export GLIBC_TUNABLES=glibc.malloc.tcache_count=0
 soak_start_server "$work/server.log" --shutdown-grace 2
+unset GLIBC_TUNABLES
 server_pid=$LIPCART_PID
 uptime_start=$(uptime)
 echo "faults: $streams streams per case, ${secs} s per case; server on $ADDR; $uptime_start"
 
 # Server-side outcomes (lipcart_calls_finished_total by code), as CODE=n for nonzero deltas.
 codes() { soak_metrics_text | sed -n 's/^lipcart_calls_finished_total{code="\([A-Z_]*\)"} \([0-9.e+]*\)/\1 \2/p' | sort; }
-calls_finished() { codes | awk '{s += $2} END {printf "%d", s}'; }
+calls_finished() { codes | awk '{s += $2} END {printf "%.0f", s}'; }
+sum_codes() { awk '{s += $2} END {printf "%.0f", s}' "$1"; }  # a codes file
 code_delta() {  # before-file after-file
   join -a 2 -e 0 -o 0,1.2,2.2 "$1" "$2" |
     awk '{d = $3 - $2; if (d > 0) printf "%s%s %d", (n++ ? ", " : ""), $1, d} END {if (!n) printf "none"}'
@@ -93,7 +105,16 @@ check() {
   heap=$(soak_metric lipcart_heap_in_use_bytes)
   [ "$rss" -gt "${round_max[$round]:-0}" ] && round_max[$round]=$rss
   [ "${heap:-0}" -gt "${round_heap[$round]:-0}" ] && round_heap[$round]=$heap
-  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(mb "$((rss * 1024))") | $(mb "${heap:-0}") |")
+  local key=${name% (round *)}
+  if [ "$round" = 1 ]; then
+    case_heap1[$key]=${heap:-0} case_calls[$key]=0 case_order[$key]=$n_cases
+    n_cases=$((n_cases + 1))
+  else
+    case_heap_last[$key]=${heap:-0}
+    local prev=${case_calls[$key]:-0}
+    case_calls[$key]=$((prev + $(sum_codes "$work/codes.after") - $(sum_codes "$work/codes.before")))
+  fi
+  rows+=("| $name | \`$shown\` | $outcome | $(code_delta "$work/codes.before" "$work/codes.after") | $drain | $health | $(mb "$((rss * 1024))") | $(((${heap:-0} + 512) / 1024)) |")
   echo "faults: $name: streams 0 after $drain s, health $health"
 }
 mb() { awk -v b="$1" 'BEGIN {printf "%.1f", b / 1048576}'; }
@@ -197,6 +218,13 @@ if [ "$rounds" -gt 1 ]; then
       'BEGIN {printf "%.2f", (n > 0 ? (e - b) / n : 0)}')
     awk -v p="$per_call" -v m=$leak_bytes_per_call 'BEGIN {exit !(p >= m)}' &&
       fail+=("the highest heap in use grew from $(mb "$first_heap") MB in round 1 to $(mb "$last_heap") MB in round $rounds: $per_call bytes per call over $later_calls calls")
+    for key in "${!case_order[@]}"; do
+      n=${case_calls[$key]:-0}
+      [ "$n" -gt 0 ] || continue
+      awk -v a="${case_heap1[$key]}" -v b="${case_heap_last[$key]:-0}" -v n="$n" \
+        -v m=$leak_bytes_per_call 'BEGIN {exit !((b - a) / n >= m)}' &&
+        fail+=("$key: heap in use after it grew by $((${case_heap_last[$key]:-0} - ${case_heap1[$key]})) bytes over its $n calls after round 1")
+    done
   fi
 fi
 stop_rc=0
@@ -206,7 +234,7 @@ server_pid=
 uptime_end=$(uptime)
 
 {
-  echo "| case | command | client side | server finished (by code) | streams 0 after (s) | healthy, frames match | idle RSS MB | heap in use MB |"
+  echo "| case | command | client side | server finished (by code) | streams 0 after (s) | healthy, frames match | idle RSS MB | heap in use kB |"
   echo "|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
@@ -216,6 +244,20 @@ uptime_end=$(uptime)
     "$(mb $((last_rss * 1024))) MB, heap $(mb "$last_heap") MB; at the end RSS" \
     "$(mb $((end_rss * 1024))) MB, heap $(mb "${end_heap:-0}") MB; heap growth after round 1:" \
     "${per_call:-n/a} bytes per call over ${later_calls:-0} calls; the server stopped with status $stop_rc"
+  if [ "$rounds" -gt 1 ] && [ "$first_heap" != 0 ]; then
+    echo
+    echo "Heap in use after each case, round 1 and round $rounds; the growth over the case's own calls after round 1 bounds a leak on its path (all growth charged to it):"
+    echo
+    echo "| case | heap after it, round 1 (bytes) | round $rounds | its calls after round 1 | bound, bytes per call |"
+    echo "|---|---|---|---|---|"
+    for key in "${!case_order[@]}"; do echo "${case_order[$key]}	$key"; done | sort -n | cut -f2- |
+      while IFS= read -r key; do
+        n=${case_calls[$key]:-0}
+        echo "| $key | ${case_heap1[$key]} | ${case_heap_last[$key]:-?} | $n |" \
+          "$(awk -v a="${case_heap1[$key]}" -v b="${case_heap_last[$key]:-0}" -v n="$n" \
+            'BEGIN {printf "%.1f", (n > 0 ? (b - a) / n : 0)}') |"
+      done
+  fi
   echo "start: $uptime_start"
   echo "end:   $uptime_end"
 } | tee "$work/summary.md"

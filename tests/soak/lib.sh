@@ -51,7 +51,8 @@ soak_metrics_text() {
 # when the endpoint does not answer.
 # (awk reads the whole page: exiting early would SIGPIPE the reader, and with pipefail the
 # caller's `x=$(soak_metric ...)` would then end a `set -e` script.)
-soak_metric() { soak_metrics_text | awk -v n="$1" '$1 == n && !f {printf "%d", $2; f = 1}'; }
+# (%.0f, not %d: mawk's %d stops at 2^31 - 1.)
+soak_metric() { soak_metrics_text | awk -v n="$1" '$1 == n && !f {printf "%.0f", $2; f = 1}'; }
 
 # soak_code_count CODE: lipcart_calls_finished_total{code="CODE"}.
 soak_code_count() {
@@ -81,13 +82,16 @@ soak_wait_active_zero() {
 soak_rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null; }
 
 # soak_cpu_ticks PID: user + system CPU time of a process, in clock ticks (getconf CLK_TCK);
-# empty if the process is gone. (Field 2, the name, may hold blanks: count from its ')'.)
+# empty (and status 0, so that `set -e -o pipefail` callers go on) if the process is gone.
+# (Field 2, the name, may hold blanks: count from its ')'.)
 soak_cpu_ticks() {
-  sed 's/^.*) //' "/proc/$1/stat" 2>/dev/null | awk '{print $12 + $13}'
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 0
+  sed 's/^.*) //' <<<"$stat" | awk '{printf "%.0f\n", $12 + $13}'
 }
 
 # soak_busy_ticks: CPU time all cores spent not idle since boot, in clock ticks.
-soak_busy_ticks() { awk '$1 == "cpu" {print $2 + $3 + $4 + $7 + $8 + $9}' /proc/stat; }
+soak_busy_ticks() { awk '$1 == "cpu" {printf "%.0f\n", $2 + $3 + $4 + $7 + $8 + $9}' /proc/stat; }
 
 # soak_load1: the 1-minute load average.
 soak_load1() { cut -d' ' -f1 /proc/loadavg; }

@@ -106,8 +106,9 @@ fi
 main_rc=0
 for p in "${pids[@]:1}"; do wait "$p" || true; done
 # CPU seconds in the burst (until its last tester ended), by who used them.
-cpu_server=$(($(soak_cpu_ticks "$server_pid") - cpu_server0))
-cpu_main=$(($(soak_cpu_ticks "$main_pid") - cpu_main0))
+cpu_server1=$(soak_cpu_ticks "$server_pid") cpu_main1=$(soak_cpu_ticks "$main_pid")
+[ -n "$cpu_server1" ] || echo "overload: the server is gone after the burst" >&2
+cpu_server=$((${cpu_server1:-0} - ${cpu_server0:-0})) cpu_main=$((${cpu_main1:-0} - ${cpu_main0:-0}))
 cpu_rest=$(($(soak_busy_ticks) - cpu_all0 - cpu_server - cpu_main))
 burst_s=$(awk -v a="$burst_t0" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}')
 wait "$main_pid" || main_rc=$?
