@@ -1,9 +1,14 @@
 #include "lipcart/render/frame_renderer.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+
+#include "lipcart/render/video.h"
 
 namespace lipcart::render {
 namespace {
@@ -126,6 +131,25 @@ TEST(FrameRenderer, RejectsAMissingLipMarkerOddSizesAndAnEmptyTrack) {
   MarkerTrack nan = ContourTrack();
   nan.positions.setConstant(std::nan(""));
   EXPECT_FALSE(FrameRenderer::Create(nan).ok());
+}
+
+// An "ffmpeg" that never reads its input (hung): EncodeVideo gives up after the stall timeout
+// and says why, instead of blocking on the pipe.
+TEST(EncodeVideo, GivesUpOnAnEncoderThatReadsNothing) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(LIPCART_TEST_WORK_DIR) / "hung-ffmpeg";
+  fs::create_directories(dir);
+  const fs::path fake = dir / "ffmpeg", wav = dir / "audio.wav";
+  std::ofstream(fake) << "#!/bin/sh\nexec sleep 60\n";
+  ::chmod(fake.c_str(), 0755);
+  std::ofstream(wav) << "not read";
+  VideoOptions options;
+  options.ffmpeg = fake.string();
+  options.stall_timeout_s = 0.5;
+  const Status s = EncodeVideo(ContourTrack(), wav, dir / "out.mp4", options);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.code(), StatusCode::kIoError) << s.ToString();
+  EXPECT_NE(s.message().find("read nothing for"), std::string::npos) << s.ToString();
 }
 
 }  // namespace

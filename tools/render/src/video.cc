@@ -69,7 +69,7 @@ Status EncodeVideo(const MarkerTrack& track, const std::filesystem::path& wav,
                                          "-movflags",
                                          "+faststart",
                                          mp4.string()};
-  auto process = tts::Subprocess::Start(argv, options.timeout_s);
+  auto process = tts::Subprocess::Start(argv);
   if (!process.ok()) {
     return NotFoundError("video: " + process.status().message() +
                          " (install ffmpeg, or pass its path)");
@@ -80,11 +80,16 @@ Status EncodeVideo(const MarkerTrack& track, const std::filesystem::path& wav,
   for (int f = 0; f < track.num_frames(); ++f) {
     renderer->Render(f, &image);
     write_status = (*process)->Write(
-        std::string_view(reinterpret_cast<const char*>(image.rgb.data()), image.rgb.size()));
+        std::string_view(reinterpret_cast<const char*>(image.rgb.data()), image.rgb.size()),
+        options.stall_timeout_s);
     if (!write_status.ok()) break;
   }
-  const tts::ProcessOutput out = (*process)->Wait();
+  // After a failed write ffmpeg has either exited (its status says why) or hung: no long wait.
+  constexpr double kExitAfterFailedWriteS = 1.0;
+  const tts::ProcessOutput out =
+      (*process)->Wait(write_status.ok() ? options.timeout_s : kExitAfterFailedWriteS);
   if (out.timed_out) {
+    if (!write_status.ok()) return write_status.WithContext("video: piping frames to ffmpeg");
     return InternalError("video: ffmpeg did not finish in " + std::to_string(options.timeout_s) +
                          " s");
   }

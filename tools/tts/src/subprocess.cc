@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 extern char** environ;
@@ -59,11 +60,20 @@ std::string ProcessOutput::StderrTail(int max_lines) const {
   return stderr_text.substr(start, end - start);
 }
 
-Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::string>& argv,
-                                                      double timeout_s) {
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(timeout_s));
+namespace {
+
+// now + seconds, with seconds clamped to [0, 1 year] so that no conversion can overflow.
+std::chrono::steady_clock::time_point DeadlineIn(double seconds) {
+  const double s = std::isfinite(seconds) ? std::clamp(seconds, 0.0, 365.0 * 86400.0)
+                                          : (seconds > 0 ? 365.0 * 86400.0 : 0.0);
+  return std::chrono::steady_clock::now() +
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+             std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::string>& argv) {
   if (argv.empty() || argv[0].empty()) return InvalidArgumentError("no program to run");
   int in[2], out[2], err[2];
   if (::pipe2(in, O_CLOEXEC) != 0) return IoError("pipe: " + std::string(std::strerror(errno)));
@@ -104,21 +114,24 @@ Result<std::unique_ptr<Subprocess>> Subprocess::Start(const std::vector<std::str
     const std::string where = argv[0].find('/') == std::string::npos ? " (looked up on PATH)" : "";
     return NotFoundError("cannot run '" + argv[0] + "'" + where + ": " + std::strerror(rc));
   }
-  // Non-blocking, so that Write can give up at the deadline instead of blocking in write().
-  ::fcntl(in[1], F_SETFL, ::fcntl(in[1], F_GETFL) | O_NONBLOCK);
   auto p = std::unique_ptr<Subprocess>(new Subprocess());
-  p->deadline_ = deadline;
   p->pid_ = pid;
   p->stdin_fd_ = in[1];
   p->stdout_fd_ = out[0];
   p->stderr_fd_ = err[0];
+  // Non-blocking, so that Write can give up on a stalled child instead of blocking in write().
+  const int flags = ::fcntl(in[1], F_GETFL);
+  if (flags < 0 || ::fcntl(in[1], F_SETFL, flags | O_NONBLOCK) != 0) {
+    return IoError("cannot make the pipe to '" + argv[0] + "' non-blocking: " +
+                   std::strerror(errno));  // ~Subprocess kills and reaps the child
+  }
   Subprocess* raw = p.get();
   p->reader_ =
       std::thread([raw] { DrainPipes(raw->stdout_fd_, raw->stderr_fd_, &raw->out_, &raw->err_); });
   return p;
 }
 
-Status Subprocess::Write(std::string_view data) {
+Status Subprocess::Write(std::string_view data, double stall_timeout_s) {
   if (stdin_fd_ < 0) return FailedPreconditionError("the child's stdin is closed");
   // Block SIGPIPE in this thread for the write: a child that exits early gives EPIPE, which
   // the caller reports, instead of a signal that would end the whole program.
@@ -127,10 +140,12 @@ Status Subprocess::Write(std::string_view data) {
   sigaddset(&pipe_set, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
   Status status;
+  auto stall_deadline = DeadlineIn(stall_timeout_s);
   while (!data.empty()) {
     const ssize_t n = ::write(stdin_fd_, data.data(), data.size());
     if (n >= 0) {
       data.remove_prefix(static_cast<size_t>(n));
+      stall_deadline = DeadlineIn(stall_timeout_s);  // the child is reading
       continue;
     }
     if (errno == EINTR) continue;
@@ -138,12 +153,13 @@ Status Subprocess::Write(std::string_view data) {
       status = IoError("writing to the child's stdin: " + std::string(std::strerror(errno)));
       break;
     }
-    // The pipe is full: wait until the child reads, or the deadline.
+    // The pipe is full: wait until the child reads, or gives up.
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-        deadline_ - std::chrono::steady_clock::now());
+        stall_deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
-      status = IoError("writing to the child's stdin: it read nothing more before the deadline (" +
-                       std::to_string(data.size()) + " bytes left)");
+      status = IoError("writing to the child's stdin: it read nothing for " +
+                       std::to_string(stall_timeout_s) + " s (" + std::to_string(data.size()) +
+                       " bytes left)");
       break;
     }
     pollfd fd{stdin_fd_, POLLOUT, 0};
@@ -160,10 +176,10 @@ Status Subprocess::Write(std::string_view data) {
   return status;
 }
 
-ProcessOutput Subprocess::Wait() {
+ProcessOutput Subprocess::Wait(double timeout_s) {
   ProcessOutput result;
   CloseFd(&stdin_fd_);
-  const auto deadline = deadline_;
+  const auto deadline = DeadlineIn(timeout_s);
   int wstatus = 0;
   while (true) {
     const pid_t r = ::waitpid(pid_, &wstatus, WNOHANG);
@@ -205,11 +221,11 @@ Subprocess::~Subprocess() {
 
 Result<ProcessOutput> RunProcess(const std::vector<std::string>& argv, std::string_view input,
                                  double timeout_s) {
-  auto p = Subprocess::Start(argv, timeout_s);
+  auto p = Subprocess::Start(argv);
   if (!p.ok()) return p.status();
   // A child that does not read its stdin is not an error here; its exit status says more.
-  if (!input.empty()) (void)(*p)->Write(input);
-  return (*p)->Wait();
+  if (!input.empty()) (void)(*p)->Write(input, timeout_s);
+  return (*p)->Wait(timeout_s);
 }
 
 }  // namespace lipcart::tts

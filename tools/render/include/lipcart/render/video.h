@@ -19,14 +19,15 @@ struct VideoOptions {
   std::string preset = "veryfast";  // libx264 preset
   int crf = 23;                     // libx264 quality (0..51, lower is better)
   int audio_kbps = 128;             // AAC bit rate
-  double timeout_s = 600.0;         // s from ffmpeg's start, frames piped in included; then killed
+  double timeout_s = 600.0;         // s ffmpeg may take to finish after the last frame
+  double stall_timeout_s = 60.0;    // s ffmpeg may read no frame data before giving up
   RenderOptions render;
 };
 
 // Renders every frame of `track` and writes `mp4` with the audio of `wav`. Errors: the
 // track's rate disagrees with options.rate, ffmpeg is missing (NotFound, naming the
 // executable) or exits non-zero (Internal, with the tail of its stderr), or a frame cannot be
-// written because ffmpeg stopped reading.
+// written because ffmpeg exited or read nothing for options.stall_timeout_s (IoError).
 Status EncodeVideo(const MarkerTrack& track, const std::filesystem::path& wav,
                    const std::filesystem::path& mp4, const VideoOptions& options = {});
 

@@ -8,7 +8,6 @@
 
 #include <sys/types.h>
 
-#include <chrono>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -31,22 +30,20 @@ struct ProcessOutput {
 class Subprocess {
  public:
   // Starts argv[0] (looked up on PATH when it has no '/'). NotFound when the executable does
-  // not exist or cannot be run, naming it. The child has `timeout_s` seconds from now in all,
-  // for the writes to its stdin and the wait for its exit together.
-  static Result<std::unique_ptr<Subprocess>> Start(const std::vector<std::string>& argv,
-                                                   double timeout_s);
+  // not exist or cannot be run, naming it.
+  static Result<std::unique_ptr<Subprocess>> Start(const std::vector<std::string>& argv);
   ~Subprocess();  // kills and reaps a child still running
 
   // Writes all of `data` to the child's stdin. Fails (IoError) if the child closed its stdin
-  // or exited, or stopped reading until the deadline passed (a hung child must not hang the
-  // caller); SIGPIPE is blocked for the write so the caller is not killed.
-  Status Write(std::string_view data);
-  // Closes stdin, waits for the child (killing it at the deadline) and returns its output.
-  ProcessOutput Wait();
+  // or exited, or read nothing for `stall_timeout_s` seconds while the pipe was full (a hung
+  // child must not hang the caller; a slow one that keeps reading is fine); SIGPIPE is
+  // blocked for the write so the caller is not killed.
+  Status Write(std::string_view data, double stall_timeout_s);
+  // Closes stdin, waits for the child (killing it after `timeout_s`) and returns its output.
+  ProcessOutput Wait(double timeout_s);
 
  private:
   Subprocess() = default;
-  std::chrono::steady_clock::time_point deadline_;
   pid_t pid_ = -1;
   int stdin_fd_ = -1, stdout_fd_ = -1, stderr_fd_ = -1;
   std::thread reader_;
