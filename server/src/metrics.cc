@@ -91,7 +91,8 @@ Status Metrics::Expose(const std::string& address) {
   try {
     exposer_ = std::make_unique<prometheus::Exposer>(address);
     exposer_->RegisterCollectable(registry_);
-    exposer_->RegisterCollectable(heap_);
+    // Under a sanitizer's allocator glibc's counts mean nothing: no figures beat wrong ones.
+    if (kHeapUsageIsMalloc) exposer_->RegisterCollectable(heap_);
     const std::vector<int> ports = exposer_->GetListeningPorts();
     port_ = ports.empty() ? 0 : ports.front();
   } catch (const std::exception& e) {
