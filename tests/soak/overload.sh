@@ -133,7 +133,7 @@ elif awk -v q="$ref_p99" -v b="$burst_p99" -v m="$margin" 'BEGIN {exit !(b > q +
   fail+=("lateness p99 rose from $ref_p99 ms without the burst to $burst_p99 ms during it (margin $margin ms)")
 fi
 
-refused=0
+refused=0 all_started=0
 rows=()
 for kind in animate stream; do
   n_files=0 started=0 n=0 ok=0 others= all_refusals=
@@ -154,12 +154,15 @@ for kind in animate stream; do
       if ($2 > p) p = $2; if ($3 > m) m = $3} END {printf "%s %s %s\n", a[int((n + 1) / 2)], p, m}')
   awk -v p="$p99" -v g="$refusal_goal_ms" 'BEGIN {exit !(p >= g)}' &&
     fail+=("$kind refusals took p99 $p99 ms (goal < $refusal_goal_ms ms)")
-  refused=$((refused + n))
+  refused=$((refused + n)) all_started=$((all_started + started))
   rows+=("| $kind | $n_files | $started | $n | $p50 | $p99 | $pmax |")
 done
 server_refused=$(soak_code_count RESOURCE_EXHAUSTED)
-[ "$server_refused" = "$refused" ] ||
-  fail+=("the server counted $server_refused RESOURCE_EXHAUSTED, the testers $refused")
+# The server counts a refusal when it makes it; a tester whose duration ends with calls in
+# flight cancels them before their status arrives (cut off, not an error). So the server's
+# count lies between the testers' refusals and their started calls.
+[ "${server_refused:-0}" -ge "$refused" ] && [ "${server_refused:-0}" -le "$all_started" ] ||
+  fail+=("the server counted ${server_refused:-none} RESOURCE_EXHAUSTED, the testers $refused of $all_started calls")
 drain=$(soak_wait_active_zero 10) || fail+=("lipcart_streams_active is $drain 10 s after the end")
 soak_health_and_match "$work" 2>"$work/check.err" || fail+=("after the burst: $(cat "$work/check.err")")
 stop_rc=0
