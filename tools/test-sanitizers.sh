@@ -70,14 +70,18 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
   # hundreds of calls: the millisecond-deadline storm, 300 back-to-back calls at a limit of
   # one (190 s under TSan), cancels at every stage (70 s), 272 s of speech streamed within a
   # deadline (65 s under TSan), paced lateness, REALTIME chunk timing and "refused at once"
-  # (both failed once under TSan on 16 Dec, passed in the run before). They run in the plain and ASan suites.
+  # (both failed once under TSan on 16 Dec, passed in the run before), and the two 300 ms
+  # deadline-count tests (a first chunk within 300 ms, and a server-side copy of the
+  # deadline within 20 ms of the client's). They run in the plain and ASan suites.
   build-tsan/tests/server/lipcart_server_tests --gtest_filter="-$(
     printf '%s:' ServerMetrics.StreamsEndedByTheirDeadlineBeforeAnyMessageAreNotCountedAsInvalid \
       Server.AClientWhosePreviousCallHasEndedIsNeverRefusedAtALimitOfOne \
       Server.ClientCancelsAtAnyPointLeaveNoReactorBehind \
       Limits.AMessageOverMaxMessageBytesIsRefusedBeforeItIsParsed \
       Animate.RealtimePacingSendsEachChunkWhenItsFirstFrameIsDue \
-      Server.TheConcurrencyLimitGivesResourceExhaustedAtOnce)"
+      Server.TheConcurrencyLimitGivesResourceExhaustedAtOnce \
+      ServerMetrics.AnAnimateCallEndedByItsDeadlineIsCountedDeadlineExceeded \
+      ServerMetrics.AnAnimateStreamCallEndedByItsDeadlineIsCountedDeadlineExceeded)"
   build-tsan/tests/client/lipcart_client_tests --gtest_filter=-BaselineTest.PacedLoadReportsSmallLateness
   phase "tsan tests" "$t0"
 fi
