@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 extern char** environ;
@@ -157,9 +158,10 @@ Status Subprocess::Write(std::string_view data, double stall_timeout_s) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
         stall_deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
-      status = IoError("writing to the child's stdin: it read nothing for " +
-                       std::to_string(stall_timeout_s) + " s (" + std::to_string(data.size()) +
-                       " bytes left)");
+      char seconds[32];
+      std::snprintf(seconds, sizeof seconds, "%g", stall_timeout_s);
+      status = IoError(std::string("writing to the child's stdin: it read nothing for ") + seconds +
+                       " s (" + std::to_string(data.size()) + " bytes left)");
       break;
     }
     pollfd fd{stdin_fd_, POLLOUT, 0};
