@@ -56,8 +56,9 @@ soak_utterance "$work/utterance.lab" 44  # 59.8 s: no call ends by itself during
 # Without glibc's per-thread caches (tcache), for this server only: chunks a thread keeps
 # for reuse count as in use, and those caches fill slowly over many calls (+120 bytes per
 # call at first, still +26 after 900 calls, on a server that loses nothing: flat to within
-# 1 byte per call with the cache off), which would read as a leak.
-export GLIBC_TUNABLES=glibc.malloc.tcache_count=0
+# 1 byte per call with the cache off), which would read as a leak. LIPCART_FAULTS_TCACHE=1
+# keeps it, to show that (docs/reliability.md, client faults).
+[ "${LIPCART_FAULTS_TCACHE:-0}" = 1 ] || export GLIBC_TUNABLES=glibc.malloc.tcache_count=0
 soak_start_server "$work/server.log" --shutdown-grace 2
 unset GLIBC_TUNABLES
 server_pid=$LIPCART_PID
