@@ -28,6 +28,16 @@ Result<std::string> ReadPemFile(const std::string& path, const char* what) {
   return ss.str();
 }
 
+// The token file, its warnings (e.g. readable by every user) logged; at start and on reload.
+Result<TokenSet> LoadTokenFile(const std::string& path) {
+  std::vector<std::string> warnings;
+  auto tokens = ReadTokenFile(path, &warnings);
+  if (tokens.ok()) {
+    for (const auto& w : warnings) spdlog::warn("{}", w);
+  }
+  return tokens;
+}
+
 // With --auth-tokens, `*processor` is set to the token check, kept for ReloadTokens.
 Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(
     const Options& options, Metrics* metrics, std::shared_ptr<BearerTokenProcessor>* processor) {
@@ -66,10 +76,8 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(
   }
   auto credentials = grpc::SslServerCredentials(ssl);
   if (!options.auth_tokens_path.empty()) {
-    std::vector<std::string> warnings;
-    auto tokens = ReadTokenFile(options.auth_tokens_path, &warnings);
+    auto tokens = LoadTokenFile(options.auth_tokens_path);
     if (!tokens.ok()) return tokens.status();
-    for (const auto& w : warnings) spdlog::warn("{}", w);
     spdlog::info("bearer tokens required ({} accepted){}{}", tokens->size(),
                  options.auth_exempt_health ? "; health exempt" : "",
                  options.auth_exempt_reflection ? "; reflection exempt" : "");
@@ -155,13 +163,11 @@ Status Server::ReloadTokens() {
     return FailedPreconditionError(
         "no --auth-tokens file was given, so there is nothing to reload");
   }
-  std::vector<std::string> warnings;
-  auto tokens = ReadTokenFile(options_.auth_tokens_path, &warnings);
+  auto tokens = LoadTokenFile(options_.auth_tokens_path);
   if (!tokens.ok()) {
     return Status(tokens.status().code(),
                   tokens.status().message() + " (the tokens loaded before stay in force)");
   }
-  for (const auto& w : warnings) spdlog::warn("{}", w);
   const size_t n = tokens->size();
   token_processor_->ReplaceTokens(std::move(tokens).value());
   spdlog::info("bearer tokens reloaded from {} ({} accepted)", options_.auth_tokens_path, n);

@@ -167,6 +167,13 @@ size_t ParameterAt(const std::string& b, const std::string& name) {
   return std::string::npos;
 }
 
+// The offset of the RATE parameter's type byte (then its dimension count and sizes), after
+// its name length, group, name ("RATE") and offset-to-next word.
+size_t RateTypeAt(const std::string& b) {
+  const size_t at = ParameterAt(b, "RATE");
+  return at == std::string::npos ? at : at + 2 + 4 + 2;
+}
+
 TEST(C3dReader, RejectsAFileWithNoPointsInsteadOfLoopingOverEmptyFrames) {
   auto bytes = FormatC3d(MakeTrack(3, 1));
   ASSERT_TRUE(bytes.ok());
@@ -179,9 +186,8 @@ TEST(C3dReader, ARateParameterWithNoElementsIsAnErrorNotARead) {
   auto bytes = FormatC3d(MakeTrack(3, 1));
   ASSERT_TRUE(bytes.ok());
   std::string b = *bytes;
-  const size_t at = ParameterAt(b, "RATE");
-  ASSERT_NE(at, std::string::npos);
-  const size_t type_at = at + 2 + 4 + 2;
+  const size_t type_at = RateTypeAt(b);
+  ASSERT_NE(type_at, std::string::npos);
   ASSERT_EQ(static_cast<int8_t>(b[type_at]), 4);  // a float scalar
   b[type_at + 1] = 1;                             // one dimension ...
   b[type_at + 2] = 0;                             // ... of size 0: no data at all
@@ -193,9 +199,9 @@ TEST(C3dReader, RejectsMoreThanSevenDimensions) {
   auto bytes = FormatC3d(MakeTrack(3, 1));
   ASSERT_TRUE(bytes.ok());
   std::string b = *bytes;
-  const size_t at = ParameterAt(b, "RATE");
-  ASSERT_NE(at, std::string::npos);
-  b[at + 2 + 4 + 2 + 1] = 8;
+  const size_t type_at = RateTypeAt(b);
+  ASSERT_NE(type_at, std::string::npos);
+  b[type_at + 1] = 8;  // dimension count
   EXPECT_THAT(ParseC3d(b, "a.c3d").status().message(), HasSubstr("8 dimensions (at most 7)"));
 }
 
