@@ -82,6 +82,11 @@ if [ "$what" = tsan ] || [ "$what" = all ]; then
       Server.TheConcurrencyLimitGivesResourceExhaustedAtOnce \
       ServerMetrics.AnAnimateCallEndedByItsDeadlineIsCountedDeadlineExceeded \
       ServerMetrics.AnAnimateStreamCallEndedByItsDeadlineIsCountedDeadlineExceeded)"
-  build-tsan/tests/client/lipcart_client_tests --gtest_filter=-BaselineTest.PacedLoadReportsSmallLateness
+  # Client: paced lateness, and the ramp test (a 0.58 s paced call must finish inside a 1 s
+  # run; TSan stalls of over a second were seen, which once left a 1 s run with no finished
+  # call in CI on 16 Dec).
+  build-tsan/tests/client/lipcart_client_tests --gtest_filter="-$(
+    printf '%s:' BaselineTest.PacedLoadReportsSmallLateness \
+      BaselineTest.ARampStaggersTheFirstCallsSoTheLastCannotFinishInTime)"
   phase "tsan tests" "$t0"
 fi

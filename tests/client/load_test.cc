@@ -8,22 +8,43 @@
 namespace lipcart::client {
 namespace {
 
-TEST_F(BaselineTest, RunLoadAtConcurrencyFourForOneSecondReportsFramesAndNoErrors) {
+TEST_F(BaselineTest, RunLoadOfEightCallsAtConcurrencyFourReceivesEveryFrameOfEach) {
+  // Bounded by a call count, not the clock: under TSan a stall of over a second once left a
+  // 1 s run with no finished call (CI, 16 Dec).
+  const std::vector<TimedPhone> phones = {{"sil", 0, 2'000'000}, {"a", 2'000'000, 6'000'000}};
+  auto one = client_->Animate(phones);
+  ASSERT_TRUE(one.ok()) << one.status().ToString();
+  ASSERT_GT(one->num_frames(), 0);
+  LoadOptions options;
+  options.server = server_->address();
+  options.concurrency = 4;
+  options.duration_s = 120;  // an upper bound; the run ends when the 8 calls have
+  options.max_calls = 8;
+  options.phones = phones;
+  auto report = RunLoad(options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_EQ(report->calls_started, 8);
+  EXPECT_EQ(report->calls_ok, 8);
+  EXPECT_EQ(report->frames, 8 * one->num_frames());
+  EXPECT_GT(report->frames_per_s, 0);
+  EXPECT_GT(report->mb_per_s, 0);
+  EXPECT_GT(report->ttff_p50_ms, 0);
+  EXPECT_LE(report->ttff_p50_ms, report->ttff_p99_ms);
+  EXPECT_TRUE(report->errors.empty()) << FormatReportJson(*report);
+  EXPECT_LT(report->elapsed_s, 120.0);
+}
+
+TEST_F(BaselineTest, RunLoadForOneSecondStopsAtTheDurationAndCutsOffNothingAsAnError) {
   LoadOptions options;
   options.server = server_->address();
   options.concurrency = 4;
   options.duration_s = 1.0;
   auto report = RunLoad(options);
   ASSERT_TRUE(report.ok()) << report.status().ToString();
-  EXPECT_GT(report->frames, 0);
-  EXPECT_GT(report->calls_ok, 0);
-  EXPECT_GT(report->frames_per_s, 0);
-  EXPECT_GT(report->mb_per_s, 0);
-  EXPECT_GT(report->ttff_p50_ms, 0);
-  EXPECT_LE(report->ttff_p50_ms, report->ttff_p99_ms);
+  EXPECT_GT(report->calls_started, 0);
   EXPECT_TRUE(report->errors.empty()) << FormatReportJson(*report);
   EXPECT_GE(report->elapsed_s, 0.9);
-  EXPECT_LT(report->elapsed_s, 5.0);
+  EXPECT_LT(report->elapsed_s, 30.0);
 }
 
 TEST_F(BaselineTest, PacedLoadReportsSmallLateness) {
