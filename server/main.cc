@@ -54,6 +54,13 @@ int main(int argc, char** argv) {
       ->envname("LIPCART_MAX_STREAMS")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-finishing-streams", o.max_finishing_streams,
+                 "finished calls whose last chunk and status their client has not yet taken "
+                 "(it does not drain its connection); past this, new calls get "
+                 "RESOURCE_EXHAUSTED too")
+      ->envname("LIPCART_MAX_FINISHING_STREAMS")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--max-message-bytes", o.max_message_bytes, "largest request message, bytes")
       ->envname("LIPCART_MAX_MESSAGE_BYTES")
       ->check(CLI::PositiveNumber)

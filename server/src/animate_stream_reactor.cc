@@ -11,11 +11,7 @@ AnimateStreamReactor::AnimateStreamReactor(ServiceContext* ctx,
       start_(FramePump::Clock::now()) {
   std::lock_guard lock(mu_);
   if (!slot_.acquired()) {
-    FinishLocked(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                              "the server is at its limit of " +
-                                  std::to_string(ctx_->max_concurrent_streams) +
-                                  " concurrent streams; retry later"),
-                 /*refusal=*/true);
+    FinishLocked(slot_.RefusalStatus(), /*refusal=*/true);
     return;
   }
   StartRead(&request_);

@@ -1,6 +1,7 @@
 #include "lipcart/server/call_context.h"
 
 #include <algorithm>
+#include <string>
 
 namespace lipcart::server {
 
@@ -12,6 +13,12 @@ int StreamSlot::Alive() { return alive_slots.load(); }
 
 StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
   alive_slots.fetch_add(1);
+  // A read, not a reservation: finishing reactors only ever leave this count by being
+  // deleted, so a race can overshoot it by the calls starting at that instant, not grow it.
+  if (ctx_->finishing_streams.load() >= ctx_->max_finishing_streams) {
+    refused_for_finishing_ = true;
+    return;
+  }
   // Reserve first, then check: two racing calls can never both take the last slot.
   const int before = ctx_->active_streams.fetch_add(1);
   acquired_ = before < ctx_->max_concurrent_streams;
@@ -24,14 +31,34 @@ StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
 
 StreamSlot::~StreamSlot() {
   Release();
+  if (finishing_) {
+    ctx_->finishing_streams.fetch_sub(1);
+    ctx_->metrics->FinishingStreamDeleted();
+  }
   alive_slots.fetch_sub(1);
 }
 
 void StreamSlot::Release() {
   if (!acquired_) return;
   acquired_ = false;
+  finishing_ = true;
+  ctx_->finishing_streams.fetch_add(1);
   ctx_->active_streams.fetch_sub(1);
   ctx_->metrics->StreamEnded();
+}
+
+grpc::Status StreamSlot::RefusalStatus() const {
+  if (refused_for_finishing_) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                        "the server is at its limit of " +
+                            std::to_string(ctx_->max_finishing_streams) +
+                            " finished streams whose clients have not yet taken their last "
+                            "chunk and status; retry later");
+  }
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      "the server is at its limit of " +
+                          std::to_string(ctx_->max_concurrent_streams) +
+                          " concurrent streams; retry later");
 }
 
 grpc::StatusCode CountedCode(const CallEnd& end) {

@@ -56,6 +56,13 @@ Metrics::Metrics()
                  .Help("Streaming calls in progress")
                  .Register(*registry_)
                  .Add({});
+  finishing_ = &BuildGauge()
+                    .Name("lipcart_streams_finishing")
+                    .Help(
+                        "Finished streaming calls whose last chunk and status are still "
+                        "queued to their client (capped by --max-finishing-streams)")
+                    .Register(*registry_)
+                    .Add({});
   total_ = &BuildCounter()
                 .Name("lipcart_streams_total")
                 .Help("Streaming calls started")
@@ -105,7 +112,11 @@ void Metrics::StreamStarted() {
   active_->Increment();
   total_->Increment();
 }
-void Metrics::StreamEnded() { active_->Decrement(); }
+void Metrics::StreamEnded() {
+  active_->Decrement();
+  finishing_->Increment();
+}
+void Metrics::FinishingStreamDeleted() { finishing_->Decrement(); }
 void Metrics::FramesSent(int64_t frames) { frames_->Increment(static_cast<double>(frames)); }
 void Metrics::TimeToFirstFrame(double seconds) { first_frame_->Observe(seconds); }
 void Metrics::Lateness(double seconds) { lateness_->Observe(seconds); }

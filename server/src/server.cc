@@ -110,6 +110,7 @@ Server::Server(const Options& options, ModelRegistry registry)
   context_.registry = &registry_;
   context_.limits = options_.limits;
   context_.max_concurrent_streams = options_.max_concurrent_streams;
+  context_.max_finishing_streams = options_.max_finishing_streams;
   context_.metrics = &metrics_;
   service_ = std::make_unique<AnimatorService>(&context_);
 }

@@ -38,7 +38,8 @@ TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
   const std::string kTtffCount = "lipcart_time_to_first_frame_seconds_count";
   for (const std::string& series :
        {std::string("lipcart_streams_total"), std::string("lipcart_frames_sent_total"),
-        std::string("lipcart_streams_active"), kInvalid, kOk, kTtffCount}) {
+        std::string("lipcart_streams_active"), std::string("lipcart_streams_finishing"), kInvalid,
+        kOk, kTtffCount}) {
     EXPECT_FALSE(std::isnan(PrometheusSample(before, series))) << series << " missing in:\n"
                                                                << before;
   }
@@ -79,6 +80,8 @@ TEST(ServerMetrics, CountersMoveByExactlyWhatTheCallsDid) {
     return PrometheusSample(after, series) - PrometheusSample(before, series);
   };
   EXPECT_EQ(PrometheusSample(after, "lipcart_streams_active"), 0);
+  // Every call finished and was deleted, so none is still finishing.
+  EXPECT_EQ(PrometheusSample(after, "lipcart_streams_finishing"), 0);
   EXPECT_EQ(delta("lipcart_streams_total"), calls);
   EXPECT_EQ(delta("lipcart_frames_sent_total"), static_cast<double>(frames));
   EXPECT_EQ(delta(kInvalid), 1);

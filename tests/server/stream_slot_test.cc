@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "test_server.h"
@@ -73,6 +74,49 @@ TEST(Server, AClientWhosePreviousCallHasEndedIsNeverRefusedAtALimitOfOne) {
                                << refused["1"] << ", rejected Animate " << refused["2"]
                                << " of 100 each";
   EXPECT_EQ(t.server->active_streams(), 0);
+}
+
+TEST(StreamSlot, AReleasedSlotCountsAsFinishingUntilItsReactorIsDeleted) {
+  Metrics metrics;
+  ServiceContext ctx;
+  ctx.metrics = &metrics;
+  ctx.max_concurrent_streams = 2;
+  ctx.max_finishing_streams = 1;
+  auto first = std::make_unique<StreamSlot>(&ctx);
+  ASSERT_TRUE(first->acquired());
+  first->Release();
+  EXPECT_EQ(ctx.active_streams.load(), 0);
+  EXPECT_EQ(ctx.finishing_streams.load(), 1);
+  {
+    // A free concurrency slot, but one finished call is still queued to its client.
+    StreamSlot refused(&ctx);
+    EXPECT_FALSE(refused.acquired());
+    EXPECT_EQ(refused.RefusalStatus().error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_NE(refused.RefusalStatus().error_message().find("limit of 1 finished streams"),
+              std::string::npos)
+        << refused.RefusalStatus().error_message();
+  }
+  EXPECT_EQ(ctx.finishing_streams.load(), 1) << "a refused slot is never finishing";
+  first.reset();
+  EXPECT_EQ(ctx.finishing_streams.load(), 0);
+  StreamSlot next(&ctx);
+  EXPECT_TRUE(next.acquired());
+}
+
+TEST(StreamSlot, TheConcurrencyLimitIsNamedInItsRefusal) {
+  Metrics metrics;
+  ServiceContext ctx;
+  ctx.metrics = &metrics;
+  ctx.max_concurrent_streams = 1;
+  StreamSlot held(&ctx);
+  ASSERT_TRUE(held.acquired());
+  StreamSlot refused(&ctx);
+  EXPECT_FALSE(refused.acquired());
+  EXPECT_NE(refused.RefusalStatus().error_message().find("limit of 1 concurrent streams"),
+            std::string::npos)
+      << refused.RefusalStatus().error_message();
+  EXPECT_EQ(ctx.finishing_streams.load(), 0);
+  EXPECT_EQ(ctx.active_streams.load(), 1);
 }
 
 }  // namespace

@@ -23,11 +23,15 @@ struct ServiceContext {
   const ModelRegistry* registry = nullptr;
   Limits limits;
   int max_concurrent_streams = 4096;
+  int max_finishing_streams = 4096;
   Metrics* metrics = nullptr;  // never null once the service runs
   std::atomic<int> active_streams{0};
+  std::atomic<int> finishing_streams{0};  // released slots whose reactor is not yet deleted
 };
 
-// A slot under ServiceContext::max_concurrent_streams, held for a streaming call's life.
+// A slot under ServiceContext::max_concurrent_streams, held for a streaming call's life. A
+// call is refused a slot also when max_finishing_streams released slots still have their
+// reactor alive.
 class StreamSlot {
  public:
   explicit StreamSlot(ServiceContext* ctx);
@@ -35,6 +39,8 @@ class StreamSlot {
   StreamSlot(const StreamSlot&) = delete;
   StreamSlot& operator=(const StreamSlot&) = delete;
   bool acquired() const { return acquired_; }
+  // RESOURCE_EXHAUSTED naming the limit that refused the slot; only when !acquired().
+  grpc::Status RefusalStatus() const;
   // Gives the slot back (idempotent). Reactors call it when they call Finish: the client can
   // see the status, and start its next call, before gRPC runs OnDone and deletes the reactor,
   // so holding the slot until then refused a client that never had more calls open than the
@@ -47,6 +53,8 @@ class StreamSlot {
  private:
   ServiceContext* ctx_;
   bool acquired_ = false;
+  bool finishing_ = false;  // released, counted in finishing_streams until destroyed
+  bool refused_for_finishing_ = false;
 };
 
 // How a streaming call ended, as the server knows it in OnDone: what lipcart_calls_finished_total

@@ -33,7 +33,9 @@ class Metrics {
   int port() const { return port_; }
 
   void StreamStarted();
+  // StreamEnded's call is then "finishing" until its reactor is deleted.
   void StreamEnded();
+  void FinishingStreamDeleted();
   void FramesSent(int64_t frames);
   void TimeToFirstFrame(double seconds);
   // How late a REALTIME chunk went out relative to its last frame's due time, s (>= 0).
@@ -47,6 +49,7 @@ class Metrics {
   std::unique_ptr<prometheus::Exposer> exposer_;
   int port_ = 0;
   prometheus::Gauge* active_ = nullptr;
+  prometheus::Gauge* finishing_ = nullptr;
   prometheus::Counter* total_ = nullptr;
   prometheus::Counter* frames_ = nullptr;
   prometheus::Histogram* first_frame_ = nullptr;

@@ -28,6 +28,11 @@ struct Options {
   Limits limits;
   // Streaming calls (Animate + AnimateStream) served at once; more get RESOURCE_EXHAUSTED.
   int max_concurrent_streams = 4096;
+  // Streaming calls that have finished (their slot is given back) but that gRPC has not yet
+  // deleted: their last chunk and status are still queued to a client that does not drain its
+  // connection. Each costs up to a stream's memory until its deadline or its connection ends,
+  // so past this many, new calls are refused too (RESOURCE_EXHAUSTED).
+  int max_finishing_streams = 4096;
   // Largest request message accepted, bytes (gRPC's receive limit).
   int max_message_bytes = 64 << 20;
   // PEM files; both set = TLS, both empty = plaintext.
