@@ -20,7 +20,9 @@
 # the client had not read (lipcart_frames_sent_total minus the tester's frames, x 696 bytes):
 # the data parked in flow-control windows and socket buffers. Fails if any case costs more
 # than a quarter of the utterance per stream (an unbounded buffer would cost all of it), a
-# call fails, or the streams are not all gone (lipcart_streams_active = 0) 10 s after.
+# call fails, or the streams are not all gone (lipcart_streams_active = 0) 10 s after, with no
+# finished call still undelivered (lipcart_streams_finishing = 0). The table also gives
+# lipcart_streams_finishing just before the hold ends.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
@@ -94,8 +96,9 @@ run_case() {  # name, load flags...
   else
     sleep "$(awk -v h="$hold" 'BEGIN {print h - 0.5}')"
   fi
-  local sent1
+  local sent1 finishing
   sent1=$(soak_metric lipcart_frames_sent_total)
+  finishing=$(soak_metric lipcart_streams_finishing)
   [ "${FREEZE:-0}" = 1 ] && kill -CONT "$load_pid"
   local rc=0
   wait "$load_pid" || rc=$?
@@ -108,6 +111,13 @@ run_case() {  # name, load flags...
   [ "$rc" -le 1 ] && [ -n "$j" ] || fail+=("$name: the tester exited with $rc: $(cat "$work/$name.err")")
   [ -z "$(soak_errors "$j")" ] || fail+=("$name: calls failed: $(soak_errors "$j")")
   drain=$(soak_wait_active_zero 10) || fail+=("$name: lipcart_streams_active is $drain 10 s after")
+  local left i
+  for i in $(seq 20); do  # reactors are deleted just after their streams end: up to 2 s
+    left=$(soak_metric lipcart_streams_finishing)
+    [ "$left" = 0 ] && break
+    sleep 0.1
+  done
+  [ "$left" = 0 ] || fail+=("$name: lipcart_streams_finishing is $left 2 s after the streams ended")
   soak_health_and_match "$work" 2>"$work/check.err" || fail+=("$name: $(cat "$work/check.err")")
   lipcart_stop "$server_pid" 10 || fail+=("$name: the server did not stop cleanly")
   server_pid=
@@ -121,7 +131,7 @@ run_case() {  # name, load flags...
   parked_kb=$(awk -v f="$parked_frames" -v b=$frame_bytes 'BEGIN {printf "%.1f", f * b / 1000}')
   awk -v k="$per_stream_kb" -v u="$utt_bytes" 'BEGIN {exit !(k * 1024 > u / 4)}' &&
     fail+=("$name: $per_stream_kb kB per stream is over a quarter of the utterance")
-  rows+=("| $name | $* | $streams | $(awk -v b="$base" 'BEGIN {printf "%.1f", b / 1024}') | $(awk -v p="$peak" 'BEGIN {printf "%.1f", p / 1024}') | **$per_stream_kb** | $(awk -v r="$read_frames" -v n="$streams" 'BEGIN {printf "%.0f", r / n}') | $parked_frames ($parked_kb kB) | $drain |")
+  rows+=("| $name | $* | $streams | $(awk -v b="$base" 'BEGIN {printf "%.1f", b / 1024}') | $(awk -v p="$peak" 'BEGIN {printf "%.1f", p / 1024}') | **$per_stream_kb** | $(awk -v r="$read_frames" -v n="$streams" 'BEGIN {printf "%.0f", r / n}') | $parked_frames ($parked_kb kB) | $finishing | $drain |")
   echo "slow-readers: $name done: $per_stream_kb kB/stream"
 }
 
@@ -137,8 +147,8 @@ FREEZE=1 run_case frozen-fast
 uptime_end=$(uptime)
 
 {
-  echo "| case | load flags | streams | baseline RSS MB | peak RSS MB | RSS per stream kB | frames read per stream | written, not read, per stream | active 0 after (s) |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| case | load flags | streams | baseline RSS MB | peak RSS MB | RSS per stream kB | frames read per stream | written, not read, per stream | finishing at the hold's end | active 0 after (s) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
   echo "utterance: $utt_frames frames, $((utt_bytes / 1000)) kB per stream if buffered whole; ${hold} s per case"
