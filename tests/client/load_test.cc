@@ -3,10 +3,20 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "test_server.h"
 
 namespace lipcart::client {
 namespace {
+
+LoadOptions FourCallsForOneSecond(const std::string& server) {
+  LoadOptions options;
+  options.server = server;
+  options.concurrency = 4;
+  options.duration_s = 1.0;
+  return options;
+}
 
 TEST_F(BaselineTest, RunLoadOfEightCallsAtConcurrencyFourReceivesEveryFrameOfEach) {
   // Bounded by a call count, not the clock: under TSan a stall of over a second once left a
@@ -35,10 +45,7 @@ TEST_F(BaselineTest, RunLoadOfEightCallsAtConcurrencyFourReceivesEveryFrameOfEac
 }
 
 TEST_F(BaselineTest, RunLoadForOneSecondStopsAtTheDurationAndCutsOffNothingAsAnError) {
-  LoadOptions options;
-  options.server = server_->address();
-  options.concurrency = 4;
-  options.duration_s = 1.0;
+  LoadOptions options = FourCallsForOneSecond(server_->address());
   auto report = RunLoad(options);
   ASSERT_TRUE(report.ok()) << report.status().ToString();
   EXPECT_GT(report->calls_started, 0);
@@ -48,10 +55,7 @@ TEST_F(BaselineTest, RunLoadForOneSecondStopsAtTheDurationAndCutsOffNothingAsAnE
 }
 
 TEST_F(BaselineTest, PacedLoadReportsSmallLateness) {
-  LoadOptions options;
-  options.server = server_->address();
-  options.concurrency = 4;
-  options.duration_s = 1.0;
+  LoadOptions options = FourCallsForOneSecond(server_->address());
   options.paced = true;
   options.phones = {{"sil", 0, 5'000'000}};
   auto report = RunLoad(options);
@@ -66,10 +70,7 @@ TEST_F(BaselineTest, ARampStaggersTheFirstCallsSoTheLastCannotFinishInTime) {
   // Paced 0.6 s calls (last frame due at 0.584 s) started at 0, 0.225, 0.45 and 0.675 s in a
   // 1 s run: the last two cannot finish, nor can a restart; all 4 would finish together
   // without the ramp.
-  LoadOptions options;
-  options.server = server_->address();
-  options.concurrency = 4;
-  options.duration_s = 1.0;
+  LoadOptions options = FourCallsForOneSecond(server_->address());
   options.ramp_s = 0.9;
   options.paced = true;
   options.phones = {{"sil", 0, 6'000'000}};
