@@ -113,7 +113,7 @@ TEST(ClientConnect, AClosedPortGivesUnavailableNotACrash) {
   const std::string address = server->address();
   server.reset();
   ClientOptions options;
-  options.default_deadline = std::chrono::milliseconds(2000);
+  options.default_deadline = std::chrono::milliseconds(10000);  // never reached: refused at once
   auto client = Client::Connect(address, options);
   ASSERT_TRUE(client.ok());
   // Markers and rate given, so Animate makes no GetModelInfo call first.

@@ -54,8 +54,10 @@ TEST(Animate, CancelMidStreamEndsTheCallAndFreesItsSlot) {
 TEST(Animate, AnExpiredDeadlineEndsTheCallWithDeadlineExceeded) {
   auto t = StartTestServer();
   {
+    // Long enough that a first chunk, due at once, arrives even through a TSan stall of a
+    // second; the 6.8 s of REALTIME frames still outlast it.
     grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + 300ms);
+    context.set_deadline(std::chrono::system_clock::now() + 1500ms);
     auto reader = t.stub->Animate(&context, LongRealtimeRequest(5));
     v1::FrameChunk chunk;
     int chunks = 0;
