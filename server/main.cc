@@ -57,9 +57,19 @@ int main(int argc, char** argv) {
   app.add_option("--max-finishing-streams", o.max_finishing_streams,
                  "finished calls whose last chunk and status their client has not yet taken "
                  "(it does not drain its connection); past this, new calls get "
-                 "RESOURCE_EXHAUSTED too")
+                 "RESOURCE_EXHAUSTED too. Above --max-streams; 0 = twice --max-streams")
       ->envname("LIPCART_MAX_FINISHING_STREAMS")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--keepalive", o.keepalive_seconds,
+                 "seconds between HTTP/2 PINGs on a connection with calls open")
+      ->envname("LIPCART_KEEPALIVE")
+      ->check(CLI::Range(0.01, 86400.0))
+      ->capture_default_str();
+  app.add_option("--keepalive-timeout", o.keepalive_timeout_seconds,
+                 "seconds a client has to answer a PING before its connection and calls end")
+      ->envname("LIPCART_KEEPALIVE_TIMEOUT")
+      ->check(CLI::Range(0.01, 86400.0))
       ->capture_default_str();
   app.add_option("--max-message-bytes", o.max_message_bytes, "largest request message, bytes")
       ->envname("LIPCART_MAX_MESSAGE_BYTES")

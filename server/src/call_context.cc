@@ -13,8 +13,9 @@ int StreamSlot::Alive() { return alive_slots.load(); }
 
 StreamSlot::StreamSlot(ServiceContext* ctx) : ctx_(ctx) {
   alive_slots.fetch_add(1);
-  // A read, not a reservation: finishing reactors only ever leave this count by being
-  // deleted, so a race can overshoot it by the calls starting at that instant, not grow it.
+  // A read, not a reservation, and only at the start: calls that are open when the count
+  // reaches the cap can still finish into it, so it can overshoot by up to
+  // max_concurrent_streams (refused calls are in neither count; they are deleted at once).
   if (ctx_->finishing_streams.load() >= ctx_->max_finishing_streams) {
     refused_for_finishing_ = true;
     return;

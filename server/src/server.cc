@@ -1,12 +1,16 @@
 #include "lipcart/server/server.h"
 
+#include <grpc/grpc.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "lipcart/server/auth.h"
@@ -14,6 +18,12 @@
 namespace lipcart::server {
 
 namespace {
+
+// A gRPC channel argument in milliseconds, from seconds (at least 1 ms).
+int Milliseconds(double seconds) {
+  return static_cast<int>(
+      std::clamp(seconds * 1000.0, 1.0, double{std::numeric_limits<int>::max()}));
+}
 
 Result<std::string> ReadPemFile(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -100,6 +110,15 @@ Result<std::unique_ptr<Server>> Server::BuildAndStart(const Options& options) {
 Result<std::unique_ptr<Server>> Server::BuildAndStart(const Options& options,
                                                       ModelRegistry registry) {
   if (registry.empty()) return FailedPreconditionError("no model is loaded");
+  if (options.max_finishing_streams != 0 &&
+      options.max_finishing_streams <= options.max_concurrent_streams) {
+    return InvalidArgumentError(
+        "max_finishing_streams (" + std::to_string(options.max_finishing_streams) +
+        ") must be above max_concurrent_streams (" +
+        std::to_string(options.max_concurrent_streams) +
+        "): each call counts as finishing until gRPC deletes it, just after its client has "
+        "the status, so a client that starts its next call at once would be refused");
+  }
   std::unique_ptr<Server> server(new Server(options, std::move(registry)));
   LIPCART_RETURN_IF_ERROR(server->Start());
   return server;
@@ -110,7 +129,11 @@ Server::Server(const Options& options, ModelRegistry registry)
   context_.registry = &registry_;
   context_.limits = options_.limits;
   context_.max_concurrent_streams = options_.max_concurrent_streams;
-  context_.max_finishing_streams = options_.max_finishing_streams;
+  context_.max_finishing_streams =
+      options_.max_finishing_streams != 0
+          ? options_.max_finishing_streams
+          : static_cast<int>(std::min<int64_t>(2 * int64_t{options_.max_concurrent_streams},
+                                               std::numeric_limits<int>::max()));
   context_.metrics = &metrics_;
   service_ = std::make_unique<AnimatorService>(&context_);
 }
@@ -133,6 +156,9 @@ Status Server::Start() {
   builder.AddListeningPort(options_.listen_address, *credentials, &port_);
   builder.RegisterService(service_.get());
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, Milliseconds(options_.keepalive_seconds));
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+                             Milliseconds(options_.keepalive_timeout_seconds));
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     server_.reset();

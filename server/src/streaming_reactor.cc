@@ -1,7 +1,5 @@
 #include "lipcart/server/streaming_reactor.h"
 
-#include "lipcart/v1/lipcart.grpc.pb.h"
-
 namespace lipcart::server {
 
 template <class GrpcReactor>

@@ -103,6 +103,25 @@ TEST(StreamSlot, AReleasedSlotCountsAsFinishingUntilItsReactorIsDeleted) {
   EXPECT_TRUE(next.acquired());
 }
 
+TEST(Server, AFinishingCapNotAboveTheConcurrencyLimitIsRejectedAtStart) {
+  for (const int cap : {1, 8}) {
+    ModelRegistry registry;
+    ASSERT_TRUE(registry.Add("small", SmallSynthesizer()).ok());
+    Options options;
+    options.listen_address = "127.0.0.1:0";
+    options.log_level = "warn";
+    options.max_concurrent_streams = 8;
+    options.max_finishing_streams = cap;
+    auto server = Server::BuildAndStart(options, std::move(registry));
+    ASSERT_FALSE(server.ok()) << "cap " << cap;
+    EXPECT_EQ(server.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(server.status().message().find("max_finishing_streams (" + std::to_string(cap) +
+                                             ") must be above max_concurrent_streams (8)"),
+              std::string::npos)
+        << server.status().ToString();
+  }
+}
+
 TEST(StreamSlot, TheConcurrencyLimitIsNamedInItsRefusal) {
   Metrics metrics;
   ServiceContext ctx;

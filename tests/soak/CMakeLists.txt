@@ -11,11 +11,14 @@ add_test(NAME Soak.HundredRealtimeStreamsFor40sFailNothingGrowNoRssAndLeakNoStre
 add_test(NAME Overload.CallsPastTheLimitAreRefusedAtOnceAndOpenStreamsKeepTheirLateness
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/overload.sh --limit 100 --phase 4
                  --margin-ms 20)
+add_test(NAME Faults.AFrozenClientGivesItsStreamsBackThroughKeepaliveWhileStillFrozen
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/frozen-client.sh --streams 20)
 add_test(NAME SlowReaders.ReadersAtATenthOfTheRateStoppedOrFrozenCostBoundedMemoryPerStream
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slow-readers.sh --streams 50 --hold 6)
 set(LIPCART_SOAK_TESTS Soak.HundredRealtimeStreamsFor40sFailNothingGrowNoRssAndLeakNoStreams
                        Overload.CallsPastTheLimitAreRefusedAtOnceAndOpenStreamsKeepTheirLateness
-                       SlowReaders.ReadersAtATenthOfTheRateStoppedOrFrozenCostBoundedMemoryPerStream)
+                       SlowReaders.ReadersAtATenthOfTheRateStoppedOrFrozenCostBoundedMemoryPerStream
+                       Faults.AFrozenClientGivesItsStreamsBackThroughKeepaliveWhileStillFrozen)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh)
   add_test(NAME Faults.KilledHalfClosedAndDeadlineStormClientsLeaveTheServerHealthyWithNoStreams
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh --quick)

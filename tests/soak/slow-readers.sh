@@ -98,7 +98,7 @@ run_case() {  # name, load flags...
   fi
   local sent1 finishing
   sent1=$(soak_metric lipcart_frames_sent_total)
-  finishing=$(soak_metric lipcart_streams_finishing)
+  finishing=$(soak_metric lipcart_streams_finishing || echo "?")
   [ "${FREEZE:-0}" = 1 ] && kill -CONT "$load_pid"
   local rc=0
   wait "$load_pid" || rc=$?
@@ -113,7 +113,7 @@ run_case() {  # name, load flags...
   drain=$(soak_wait_active_zero 10) || fail+=("$name: lipcart_streams_active is $drain 10 s after")
   local left i
   for i in $(seq 20); do  # reactors are deleted just after their streams end: up to 2 s
-    left=$(soak_metric lipcart_streams_finishing)
+    left=$(soak_metric lipcart_streams_finishing || echo "?")
     [ "$left" = 0 ] && break
     sleep 0.1
   done

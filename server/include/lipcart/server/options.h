@@ -31,8 +31,17 @@ struct Options {
   // Streaming calls that have finished (their slot is given back) but that gRPC has not yet
   // deleted: their last chunk and status are still queued to a client that does not drain its
   // connection. Each costs up to a stream's memory until its deadline or its connection ends,
-  // so past this many, new calls are refused too (RESOURCE_EXHAUSTED).
-  int max_finishing_streams = 4096;
+  // so past this many, new calls are refused too (RESOURCE_EXHAUSTED). Every call is briefly
+  // finishing (from its status until gRPC deletes it, after the client has the status), so a
+  // client starting its next call at once can find its last one still counted: the cap must
+  // be above max_concurrent_streams. 0 = twice max_concurrent_streams.
+  int max_finishing_streams = 0;
+  // HTTP/2 PING every this many seconds on a connection with calls open; a client that does not
+  // answer within keepalive_timeout_seconds has its connection closed and its calls ended.
+  // That is how a frozen or vanished client gives back its streams (blocked writes hold a
+  // --max-streams slot, queued statuses a finishing one) without a deadline.
+  double keepalive_seconds = 60;
+  double keepalive_timeout_seconds = 20;
   // Largest request message accepted, bytes (gRPC's receive limit).
   int max_message_bytes = 64 << 20;
   // PEM files; both set = TLS, both empty = plaintext.

@@ -13,19 +13,26 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <type_traits>
 
 #include "lipcart/server/call_context.h"
+#include "lipcart/v1/lipcart.grpc.pb.h"
 
 namespace lipcart::server {
 
 template <class GrpcReactor>
 class StreamingReactor : public GrpcReactor {
+  // OnDone deletes the derived reactor through this base.
+  static_assert(std::has_virtual_destructor_v<GrpcReactor>);
+
  public:
-  void OnWriteDone(bool ok) override;
-  void OnCancel() override;
+  // Final: each keeps an invariant the derived reactors rely on (one write at a time, the
+  // alarm cancelled, the count and `delete this` exactly once).
+  void OnWriteDone(bool ok) final;
+  void OnCancel() final;
   // Counts the call (see CallCounter: only now is it known whether the client got the
   // status) and deletes the reactor.
-  void OnDone() override;
+  void OnDone() final;
 
  protected:
   // `call` outlives the reactor (gRPC deletes the context after OnDone).
@@ -67,5 +74,10 @@ class StreamingReactor : public GrpcReactor {
   bool cancelled_ = false;
   bool finish_called_ = false;
 };
+
+// Instantiated once, in streaming_reactor.cc, for the two RPCs.
+extern template class StreamingReactor<grpc::ServerWriteReactor<v1::FrameChunk>>;
+extern template class StreamingReactor<
+    grpc::ServerBidiReactor<v1::AnimateStreamRequest, v1::FrameChunk>>;
 
 }  // namespace lipcart::server
