@@ -54,10 +54,11 @@ int main(int argc, char** argv) {
       ->envname("LIPCART_MAX_STREAMS")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--max-finishing-streams", o.max_finishing_streams,
-                 "finished calls whose last chunk and status their client has not yet taken "
-                 "(it does not drain its connection); past this, new calls get "
-                 "RESOURCE_EXHAUSTED too. Above --max-streams; 0 = twice --max-streams")
+  app.add_option(
+         "--max-finishing-streams", o.max_finishing_streams,
+         "finished calls whose last chunk and status their client has not yet taken "
+         "(it does not drain its connection); past this, new calls get "
+         "RESOURCE_EXHAUSTED too. Above --max-streams; 0 = twice --max-streams, at least 1024")
       ->envname("LIPCART_MAX_FINISHING_STREAMS")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();

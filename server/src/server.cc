@@ -132,8 +132,8 @@ Server::Server(const Options& options, ModelRegistry registry)
   context_.max_finishing_streams =
       options_.max_finishing_streams != 0
           ? options_.max_finishing_streams
-          : static_cast<int>(std::min<int64_t>(2 * int64_t{options_.max_concurrent_streams},
-                                               std::numeric_limits<int>::max()));
+          : static_cast<int>(std::clamp<int64_t>(2 * int64_t{options_.max_concurrent_streams}, 1024,
+                                                 std::numeric_limits<int>::max()));
   context_.metrics = &metrics_;
   service_ = std::make_unique<AnimatorService>(&context_);
 }

@@ -34,7 +34,9 @@ struct Options {
   // so past this many, new calls are refused too (RESOURCE_EXHAUSTED). Every call is briefly
   // finishing (from its status until gRPC deletes it, after the client has the status), so a
   // client starting its next call at once can find its last one still counted: the cap must
-  // be above max_concurrent_streams. 0 = twice max_concurrent_streams.
+  // be above max_concurrent_streams, with room to spare under load: at a limit of 1 and a cap
+  // of 2, a back-to-back client was refused 6 of 300 calls with the machine busy. 0 = twice
+  // max_concurrent_streams, and at least 1024.
   int max_finishing_streams = 0;
   // HTTP/2 PING every this many seconds on a connection with calls open; a client that does not
   // answer within keepalive_timeout_seconds has its connection closed and its calls ended.
