@@ -63,9 +63,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--keepalive", o.keepalive_seconds,
-                 "seconds between HTTP/2 PINGs on a connection with calls open")
+                 "seconds with nothing received on a connection with calls open before the "
+                 "server PINGs the client (0 = gRPC's default, 2 h)")
       ->envname("LIPCART_KEEPALIVE")
-      ->check(CLI::Range(0.01, 86400.0))
+      ->check(CLI::Range(0.0, 86400.0))
       ->capture_default_str();
   app.add_option("--keepalive-timeout", o.keepalive_timeout_seconds,
                  "seconds a client has to answer a PING before its connection and calls end")

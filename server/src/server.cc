@@ -113,11 +113,15 @@ Result<std::unique_ptr<Server>> Server::BuildAndStart(const Options& options,
   if (options.max_finishing_streams != 0 &&
       options.max_finishing_streams <= options.max_concurrent_streams) {
     return InvalidArgumentError(
-        "max_finishing_streams (" + std::to_string(options.max_finishing_streams) +
-        ") must be above max_concurrent_streams (" +
-        std::to_string(options.max_concurrent_streams) +
+        "--max-finishing-streams (" + std::to_string(options.max_finishing_streams) +
+        ") must be above --max-streams (" + std::to_string(options.max_concurrent_streams) +
         "): each call counts as finishing until gRPC deletes it, just after its client has "
         "the status, so a client that starts its next call at once would be refused");
+  }
+  if (!(options.keepalive_seconds >= 0) || !(options.keepalive_timeout_seconds > 0)) {
+    return InvalidArgumentError(
+        "--keepalive must be >= 0 s (0 = gRPC's default of 2 h) and "
+        "--keepalive-timeout > 0 s");
   }
   std::unique_ptr<Server> server(new Server(options, std::move(registry)));
   LIPCART_RETURN_IF_ERROR(server->Start());
@@ -156,9 +160,15 @@ Status Server::Start() {
   builder.AddListeningPort(options_.listen_address, *credentials, &port_);
   builder.RegisterService(service_.get());
   builder.SetMaxReceiveMessageSize(options_.max_message_bytes);
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, Milliseconds(options_.keepalive_seconds));
-  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
-                             Milliseconds(options_.keepalive_timeout_seconds));
+  if (options_.keepalive_seconds > 0) {
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS,
+                               Milliseconds(options_.keepalive_seconds));
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS,
+                               Milliseconds(options_.keepalive_timeout_seconds));
+    // Otherwise the server stops pinging after 2 PINGs with no data sent between them: an
+    // AnimateStream waiting for phones, or one whose writes are blocked, would go unwatched.
+    builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  }
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) {
     server_.reset();

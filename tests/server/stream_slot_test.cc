@@ -115,8 +115,8 @@ TEST(Server, AFinishingCapNotAboveTheConcurrencyLimitIsRejectedAtStart) {
     auto server = Server::BuildAndStart(options, std::move(registry));
     ASSERT_FALSE(server.ok()) << "cap " << cap;
     EXPECT_EQ(server.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_NE(server.status().message().find("max_finishing_streams (" + std::to_string(cap) +
-                                             ") must be above max_concurrent_streams (8)"),
+    EXPECT_NE(server.status().message().find("--max-finishing-streams (" + std::to_string(cap) +
+                                             ") must be above --max-streams (8)"),
               std::string::npos)
         << server.status().ToString();
   }
