@@ -1,8 +1,8 @@
 # Soak, overload and client-fault tests (tests/soak/*.sh) against the real lipcart-server on
 # loopback, driven by lipcart-client load. CI runs short versions (slow readers: 50 streams,
 # 6 s per case); the long runs and their figures are in docs/reliability.md ("Soak and
-# overload"). The overload margin is 20 ms here,
-# not the full run's 5 ms: CI machines are shared, and 4 s phases are short.
+# overload"). The overload margin is 20 ms here, not the full run's 5 ms: CI machines are
+# shared, and 4 s phases are short.
 set(LIPCART_SOAK_ENV "LIPCART_SERVER_BIN=$<TARGET_FILE:lipcart-server>"
                      "LIPCART_CLIENT_BIN=$<TARGET_FILE:lipcart-client>")
 

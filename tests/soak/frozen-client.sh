@@ -45,7 +45,8 @@ trap cleanup EXIT
 soak_utterance "$work/utterance.lab" 88  # 88 x 1.36 s = 119.7 s
 fail=()
 
-# run_case NAME SERVER-ARGS...: prints "open-at-freeze seconds-to-zero" (or "... open N").
+# run_case NAME SERVER-ARGS...: one server and one frozen tester; prints the streams blocked
+# at the freeze and how soon they were all gone (or how many were left 5 s later).
 run_case() {
   local name=$1
   shift

@@ -38,10 +38,11 @@ struct Options {
   // of 2, a back-to-back client was refused 6 of 300 calls with the machine busy. 0 = twice
   // max_concurrent_streams, and at least 1024.
   int max_finishing_streams = 0;
-  // HTTP/2 PING every this many seconds on a connection with calls open; a client that does not
-  // answer within keepalive_timeout_seconds has its connection closed and its calls ended.
-  // That is how a frozen or vanished client gives back its streams (blocked writes hold a
-  // --max-streams slot, queued statuses a finishing one) without a deadline.
+  // An HTTP/2 PING after this many seconds with nothing received on a connection with calls
+  // open (0 = gRPC's default, 2 h); a client that does not answer within
+  // keepalive_timeout_seconds has its connection closed and its calls ended. That is how a
+  // frozen or vanished client gives back its streams (blocked writes hold a --max-streams
+  // slot, queued statuses a finishing one) before their deadline.
   double keepalive_seconds = 60;
   double keepalive_timeout_seconds = 20;
   // Largest request message accepted, bytes (gRPC's receive limit).
